@@ -1,0 +1,46 @@
+# fbpbrl: two commands on a fresh clone.
+#   make reproduce   install (if needed), then run the main job on the embedded default (quick preset)
+#   make test        install (if needed), then run every notebook's tests (nbdev_test)
+SHELL := /bin/bash
+VENV ?= .venv
+PY := $(VENV)/bin/python
+PIP := $(PY) -m pip
+BIN := $(VENV)/bin
+# torch 2.13.0 CPU build: the local wheel when present, else PyTorch's CPU index (never the multi-GB CUDA build).
+TORCH_WHEEL ?= $(firstword $(wildcard /opt/wheels/torch-2.13.0+cpu-*.whl))
+TORCH_SRC := $(if $(TORCH_WHEEL),$(TORCH_WHEEL),torch==2.13.0 --index-url https://download.pytorch.org/whl/cpu)
+PRESET ?= quick
+
+.PHONY: install test reproduce export clean-nbs check-sync readme bench lab
+
+install: $(VENV)/.installed
+$(VENV)/.installed: settings.ini setup.py pyproject.toml
+	test -x $(PY) || python3 -m venv $(VENV)
+	$(PIP) install -q --upgrade pip
+	$(PIP) install -q $(TORCH_SRC)
+	$(PIP) install -q -e ".[dev]"
+	touch $@
+
+test: install
+	$(BIN)/nbdev_test --n_workers 2 --timing --do_print
+
+reproduce: install
+	$(PY) -m fbpbrl.cli reproduce --preset $(PRESET)
+
+export: install
+	$(BIN)/nbdev_export
+
+clean-nbs: install
+	$(BIN)/nbdev_clean
+
+readme: install
+	$(PY) -c "from fbpbrl.core import write_readme; write_readme()"
+
+# CI: exporting and cleaning the notebooks, and regenerating README.md, must not change the tree.
+check-sync: install
+	$(BIN)/nbdev_export && $(BIN)/nbdev_clean && $(MAKE) -s readme
+	@git diff --exit-code --stat -- fbpbrl nbs README.md || { echo "nbdev_export/nbdev_clean/readme changed the tree: run 'make export clean-nbs readme' and commit"; exit 1; }
+	@test -z "$$(git status --porcelain -- fbpbrl nbs README.md)" || { git status --porcelain -- fbpbrl nbs README.md; echo "untracked exported files"; exit 1; }
+
+lab: install
+	$(BIN)/jupyter lab nbs
