@@ -25,7 +25,7 @@ test: install
 	$(BIN)/nbdev_test --n_workers 2 --timing --do_print
 
 reproduce: install
-	$(PY) -m fbpbrl.cli reproduce --preset $(PRESET)
+	$(BIN)/fbpbrl reproduce --preset $(PRESET)
 
 export: install
 	$(BIN)/nbdev_export
