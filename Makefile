@@ -14,7 +14,7 @@ PRESET ?= quick
 .PHONY: install test reproduce export clean-nbs check-sync readme bench lab
 
 install: $(VENV)/.installed
-$(VENV)/.installed: settings.ini setup.py pyproject.toml
+$(VENV)/.installed: settings.ini setup.py
 	test -x $(PY) || python3 -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
 	$(PIP) install -q $(TORCH_SRC)
