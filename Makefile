@@ -2,6 +2,8 @@
 #   make reproduce   install (if needed), then run the main job on the embedded default (quick preset)
 #   make test        install (if needed), then run every notebook's tests (nbdev_test)
 SHELL := /bin/bash
+# torch's OpenMP threads spin-wait by default, which slows 2-thread jobs 10-70x when another process shares the cores
+export GOMP_SPINCOUNT ?= 10000
 VENV ?= .venv
 PY := $(VENV)/bin/python
 PIP := $(PY) -m pip
