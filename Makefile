@@ -12,6 +12,8 @@ BIN := $(VENV)/bin
 TORCH_WHEEL ?= $(firstword $(wildcard /opt/wheels/torch-2.13.0+cpu-*.whl))
 TORCH_SRC := $(if $(TORCH_WHEEL),$(TORCH_WHEEL),torch==2.13.0 --index-url https://download.pytorch.org/whl/cpu)
 PRESET ?= quick
+SEEDS ?= 0
+ARGS ?=
 
 .PHONY: install test reproduce export clean-nbs check-sync readme bench lab
 
@@ -26,8 +28,9 @@ $(VENV)/.installed: settings.ini setup.py
 test: install
 	$(BIN)/nbdev_test --n_workers 2 --timing --do_print
 
+# more seeds and the PG-FT variants: make reproduce SEEDS="0 1 2" ARGS=--variants
 reproduce: install
-	$(BIN)/fbpbrl reproduce --preset $(PRESET)
+	$(BIN)/fbpbrl reproduce --preset $(PRESET) --seeds $(SEEDS) $(ARGS)
 
 export: install
 	$(BIN)/nbdev_export

@@ -6,14 +6,20 @@
 from __future__ import annotations
 
 import argparse
+import json
+import os
+import subprocess
 import sys
 import time
+from dataclasses import dataclass
 from pathlib import Path
+
+from tqdm.auto import tqdm
 
 from .core import (PRESETS, DOMAINS, Timer, atomic_write_json, default_preset, read_json, repo_root)
 
 # %% auto #0
-__all__ = ['MAIN_DOMAINS', 'MAIN_ALGO', 'stages', 'run_stages', 'parser', 'main']
+__all__ = ['MAIN_DOMAINS', 'MAIN_ALGO', 'Stage', 'stages', 'StageFailed', 'run_stages', 'parser', 'main']
 
 # %% ../nbs/09_cli.ipynb #55d14afa
 MAIN_DOMAINS = ("pointmass", "walker")   # the main job's domains (8 of the paper's 16 tasks)
@@ -22,61 +28,148 @@ MAIN_DOMAINS = ("pointmass", "walker")   # the main job's domains (8 of the pape
 # 'sticky' random explorer there; the paper preset keeps RND everywhere.
 MAIN_ALGO = {"pointmass": "sticky", "walker": "rnd"}
 
-def stages(preset: str, seed: int = 0) -> list[tuple[str, str, dict]]:
-    "The main job as (stage name, notebook, papermill parameters) for a preset."
+@dataclass
+class Stage:
+    "One notebook run of the main job."
+    name: str                       # unique; names the record, the executed notebook and the log
+    notebook: str                   # file in nbs/
+    parameters: dict                # papermill parameters (scalars)
+    after: tuple = ()               # names of the stages that must finish first
+    exclusive: bool = False         # run alone (timing benchmarks)
+    threaded: bool = False          # takes a `threads` parameter
+
+def stages(preset: str,                  # 'smoke' | 'quick' | 'paper'
+           seeds=(0,),                   # per-seed stages are repeated for each
+           variants: bool = False,       # add the PG-FT variant stages (23_variants)
+          ) -> list[Stage]:
+    "The main job's stages, in a good serial order (the longest chain first)."
     from fbpbrl.envs import TASKS
     big = preset != "smoke"
-    plan = [("derivation", "01_derivation.ipynb", {}),
-            ("cpts_solver", "01a_cpts_solver.ipynb",
-             {"bench_pairs": 2000 if big else 200, "bench_dim": 100 if big else 10,
-              "adam_max_steps": 5000 if big else 200, "results_file": "../results/cpts_benchmark.json"})]
-    for d in MAIN_DOMAINS:
-        algo = "rnd" if preset == "paper" else MAIN_ALGO[d]
-        plan.append((f"collect_{d}", "20_collect.ipynb", {"domain": d, "algo": algo, "preset": preset, "seed": seed}))
-        plan.append((f"pretrain_{d}", "21_pretrain.ipynb", {"domain": d, "algo": algo, "preset": preset, "seed": seed}))
-    for d in MAIN_DOMAINS:
-        for t in TASKS[d]:
-            plan.append((f"task_{d}_{t}", "22_task.ipynb", {"task_id": f"{d}_{t}", "algo": "rnd" if preset == "paper" else MAIN_ALGO[d],
-                                                           "preset": preset, "seed": seed,
-                                                           "tsne": f"{d}_{t}" == "walker_walk"}))
-    plan.append(("results", "30_results.ipynb", {"seed": seed, "preset": preset}))
+    plan = [Stage("cpts_solver", "01a_cpts_solver.ipynb",
+                  {"bench_pairs": 2000 if big else 200, "bench_dim": 100 if big else 10,
+                   "adam_max_steps": 5000 if big else 200, "results_file": "../results/cpts_benchmark.json"}, exclusive=True),
+            Stage("derivation", "01_derivation.ipynb", {})]
+    domains = sorted(MAIN_DOMAINS, key=lambda d: d != "walker")     # walker's RND collection is the long pole
+    for seed in seeds:
+        for d in domains:
+            algo = "rnd" if preset == "paper" else MAIN_ALGO[d]
+            base = {"domain": d, "algo": algo, "preset": preset, "seed": seed}
+            plan.append(Stage(f"collect_{d}_s{seed}", "20_collect.ipynb", base, threaded=True))
+            plan.append(Stage(f"pretrain_{d}_s{seed}", "21_pretrain.ipynb", base, (f"collect_{d}_s{seed}",), threaded=True))
+    tasks = []
+    for seed in seeds:
+        for d in domains:
+            algo = "rnd" if preset == "paper" else MAIN_ALGO[d]
+            for t in TASKS[d]:
+                tasks.append(Stage(f"task_{d}_{t}_s{seed}", "22_task.ipynb",
+                                   {"task_id": f"{d}_{t}", "algo": algo, "preset": preset, "seed": seed,
+                                    "tsne": f"{d}_{t}" == "walker_walk"}, (f"pretrain_{d}_s{seed}",), threaded=True))
+                if variants and d == "walker":   # the maze's unrewarded rooms carry no signal for a comparison
+                    tasks.append(Stage(f"variants_{d}_{t}_s{seed}", "23_variants.ipynb",
+                                       {"task_id": f"{d}_{t}", "algo": algo, "preset": preset, "seed": seed},
+                                       (f"task_{d}_{t}_s{seed}",), threaded=True))
+    plan += tasks
+    plan.append(Stage("results", "30_results.ipynb", {"preset": preset, "seeds": ",".join(map(str, seeds))},
+                      tuple(s.name for s in plan)))
     return plan
+
+# %% ../nbs/09_cli.ipynb #a377fe9e
+_CHILD = ("import json, sys, papermill as pm; "
+          "pm.execute_notebook(**json.loads(sys.argv[1]), progress_bar=False, stdout_file=sys.stdout, stderr_file=sys.stderr)")
+
+def _launch(st: Stage, root: Path, threads: int, kernel: str, log):
+    "Start one stage as a child process; its output goes to `log` (a file) or, if None, to this terminal."
+    params = {**st.parameters, **({"threads": threads} if st.threaded else {})}
+    args = {"input_path": str(root / "nbs" / st.notebook), "output_path": str(root / "results" / "executed" / f"{st.name}.ipynb"),
+            "parameters": params, "cwd": str(root / "nbs"), "kernel_name": kernel, "language": "python"}
+    env = {**os.environ, "OMP_NUM_THREADS": str(threads)} if threads else None
+    return subprocess.Popen([sys.executable, "-c", _CHILD, json.dumps(args)], stdout=log,
+                            stderr=subprocess.STDOUT if log is not None else None, env=env, cwd=root)
+
+class StageFailed(RuntimeError):
+    "A stage's notebook raised; its executed copy and log say where."
+
+def _tail(path: Path, n: int = 25) -> str:
+    try: return "".join(path.read_text(errors="replace").splitlines(keepends=True)[-n:])
+    except OSError: return ""
 
 def run_stages(preset: str | None = None, # 'smoke' | 'quick' | 'paper'
                force: bool = False,       # rerun finished stages
-               only: list[str] | None = None, # run just these stages
-               seed: int = 0,
+               only: list[str] | None = None, # run just these stages (their prerequisites must have finished earlier)
+               seeds=(0,),                # seeds of the per-seed stages
+               variants: bool = False,    # add the PG-FT variant stages
+               jobs: int = 0,             # stages at a time (0: 1 for the paper preset, else min(2, cores))
                root: Path | None = None,
-               echo: bool = True,          # stream the notebooks' printed output and progress bars to this terminal
+               echo: bool = True,         # jobs=1: stream the notebooks' output to this terminal (else: to results/logs/)
                kernel: str = "python3"):
-    "Execute the main job's notebooks with papermill, resuming after the last finished stage."
-    import papermill as pm
+    "Execute the main job's notebooks with papermill, `jobs` at a time, skipping stages finished earlier."
     preset = preset or default_preset()
     root = Path(root) if root else repo_root()
-    out_nb, out_rec = root / "results" / "executed", root / "results" / "stages"
-    out_nb.mkdir(parents=True, exist_ok=True); out_rec.mkdir(parents=True, exist_ok=True)
-    plan = [s for s in stages(preset, seed) if not only or s[0] in only]
-    if only and len(plan) != len(only): raise SystemExit(f"unknown stage in {only}; stages are {[s[0] for s in stages(preset, seed)]}")
-    summary = []
-    for i, (name, nb, params) in enumerate(plan, 1):
-        rec_path = out_rec / f"{name}.json"
-        want = {"preset": preset, "notebook": nb, "parameters": params}
-        if not force and rec_path.exists():
-            rec = read_json(rec_path)
-            if {k: rec.get(k) for k in want} == want:
-                print(f"[{i}/{len(plan)}] {name}: done earlier ({rec['wall_time_s']:.1f} s), skipping"); summary.append(rec); continue
-        print(f"[{i}/{len(plan)}] {name}: executing nbs/{nb}", flush=True)
-        with Timer() as t:
-            pm.execute_notebook(str(root / "nbs" / nb), str(out_nb / f"{name}.ipynb"), parameters=params, cwd=str(root / "nbs"),
-                                kernel_name=kernel, language="python", progress_bar=False,
-                                stdout_file=sys.stdout if echo else None, stderr_file=sys.stderr if echo else None)
-        rec = {**want, "wall_time_s": t.seconds, "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
-        atomic_write_json(rec_path, rec); summary.append(rec)
-        print(f"[{i}/{len(plan)}] {name}: {t.seconds:.1f} s")
-    times = {name: r["wall_time_s"] for (name, *_), r in zip(plan, summary)}
-    atomic_write_json(root / "results" / "stage_times.json", {"preset": preset, "seed": seed, "stages": times, "total_s": sum(times.values())})
-    print(f"main job: {sum(times.values()):.0f} s over {len(times)} stages (times in results/stage_times.json)")
-    return summary
+    cores = os.cpu_count() or 1
+    jobs = jobs or (1 if preset == "paper" else max(1, min(2, cores)))
+    threads = 0 if jobs == 1 else max(1, cores // jobs)           # 0: the preset's own thread count
+    for sub in ("executed", "stages", "logs"): (root / "results" / sub).mkdir(parents=True, exist_ok=True)
+    full = stages(preset, tuple(seeds), variants)
+    plan = [s for s in full if not only or s.name in only]
+    if only and len(plan) != len(set(only)): raise SystemExit(f"unknown stage in {only}; stages are {[s.name for s in full]}")
+    names = {s.name for s in plan}
+    def record(st): return root / "results" / "stages" / f"{st.name}.json"
+    def wanted(st): return {"preset": preset, "notebook": st.notebook, "parameters": st.parameters}
+    done, summary, todo = set(), {}, []
+    for st in plan:
+        rec = read_json(record(st)) if record(st).exists() and not force else None
+        if rec is not None and {k: rec.get(k) for k in wanted(st)} == wanted(st):
+            done.add(st.name); summary[st.name] = rec; print(f"{st.name}: done earlier ({rec['wall_time_s']:.1f} s), skipping")
+        else: todo.append(st)
+    running, failed, t_unix = {}, [], {}                                        # name -> (stage, process, log file, timer start)
+    t_start = time.perf_counter()
+    bar = tqdm(total=len(plan), initial=len(done), desc="main job", unit="stage", disable=not echo or jobs == 1)
+    try:
+        while todo or running:
+            exclusive_running = any(st.exclusive for st, *_ in running.values())
+            for st in list(todo):
+                if failed or exclusive_running or len(running) >= jobs: break
+                if any(a in names and a not in done for a in st.after): continue
+                if st.exclusive and running: break                    # wait for the others to finish, then run it alone
+                log_path = root / "results" / "logs" / f"{st.name}.log"
+                log = open(log_path, "w") if (jobs > 1 or not echo) else None
+                msg = f"{st.name}: executing nbs/{st.notebook}" + (f" (log: results/logs/{st.name}.log)" if log else "")
+                (bar.write if jobs > 1 else print)(msg); sys.stdout.flush()
+                t_unix[st.name] = time.time()
+                running[st.name] = (st, _launch(st, root, threads if st.threaded or jobs > 1 else 0, kernel, log), log, time.perf_counter(), log_path)
+                todo.remove(st); exclusive_running = st.exclusive
+            if ", ".join(running) != bar.postfix: bar.set_postfix_str(", ".join(running))   # redraw only when it changes
+            time.sleep(0.2)
+            for name, (st, proc, log, t0, log_path) in list(running.items()):
+                if proc.poll() is None: continue
+                if log: log.close()
+                del running[name]
+                wall = time.perf_counter() - t0
+                if proc.returncode != 0:
+                    failed.append(name)
+                    (bar.write if jobs > 1 else print)(f"{name}: FAILED after {wall:.0f} s (exit {proc.returncode}); executed notebook: "
+                                                        f"results/executed/{name}.ipynb" + (f"\n{_tail(log_path)}" if log else ""))
+                    continue
+                rec = {**wanted(st), "wall_time_s": wall, "threads": threads, "jobs": jobs, "started_unix": t_unix[name],
+                       "finished_unix": time.time(), "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
+                atomic_write_json(record(st), rec); summary[name] = rec; done.add(name); bar.update(1)
+                (bar.write if jobs > 1 else print)(f"{name}: {wall:.1f} s")
+            if failed and not running: break
+    except BaseException:                                             # Ctrl-C or a crash: stop the children too
+        for st, proc, *_ in running.values(): proc.kill()
+        raise
+    finally:
+        bar.close()
+    if failed:
+        raise StageFailed(f"main job stopped: stage(s) {failed} failed (see results/logs/); fix the cause and rerun, finished stages will be skipped")
+    wall = time.perf_counter() - t_start
+    times = {s.name: summary[s.name]["wall_time_s"] for s in plan}
+    atomic_write_json(root / "results" / "stage_times.json",
+                      {"preset": preset, "seeds": list(seeds), "jobs": jobs, "threads_per_stage": threads, "stages": times,
+                       "sum_of_stages_s": sum(times.values()), "wall_s_this_run": wall})
+    print(f"main job: {wall:.0f} s wall in this run, {sum(times.values()):.0f} s summed over {len(times)} stages "
+          f"({jobs} at a time; times in results/stage_times.json)")
+    return [summary[s.name] for s in plan]
 
 # %% ../nbs/09_cli.ipynb #1ccd3b74
 def _collect(a):
@@ -103,7 +196,7 @@ def _pretrain(a):
                         eval_fn=None if a.no_eval else eval_fn))
 
 def _reproduce(a):
-    run_stages(a.preset, force=a.force, only=a.only, seed=a.seed)
+    run_stages(a.preset, force=a.force, only=a.only, seeds=a.seeds, variants=a.variants, jobs=a.jobs)
 
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="fbpbrl", description="FB-PbRL: offline preference-based RL on Forward-Backward representations.")
@@ -145,7 +238,9 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--preset", choices=presets, default=None)
     r.add_argument("--force", action="store_true", help="redo finished stages")
     r.add_argument("--only", nargs="*", default=None, help="run only these stages")
-    r.add_argument("--seed", type=int, default=0)
+    r.add_argument("--seeds", type=int, nargs="+", default=[0], help="seeds of the per-seed stages (default: 0)")
+    r.add_argument("--variants", action="store_true", help="also run the PG-FT variants (dot form, margin, FB-BT-FT) on walker")
+    r.add_argument("--jobs", type=int, default=0, help="stages at a time (default: 2 on CPU presets, 1 for paper)")
     r.set_defaults(fn=_reproduce)
     return p
 
@@ -153,5 +248,5 @@ def main(argv=None):
     "Entry point of the `fbpbrl` console script."
     args = parser().parse_args(argv)
     try: args.fn(args)
-    except (ValueError, FileNotFoundError, KeyError) as e:   # bad input: one clear line, no traceback
+    except (ValueError, FileNotFoundError, KeyError, StageFailed) as e:   # bad input or a failed stage: one clear line
         print(f"fbpbrl {args.cmd}: error: {e}", file=sys.stderr); sys.exit(2)

@@ -112,8 +112,7 @@ class BTConfig:
     batch: int = 64                  # preference pairs per step
     steps: int = 10_000              # updates (not stated by the paper: our choice)
     q_coef: float = 0.1              # FB-BT-FT: weight of the Q loss with the BT reward
-    warmup: int = 1_000_000          # FB-BT-FT: plain FB steps before the Q loss is switched on
-    ft_steps: int = 2_000_000        # FB-BT-FT: steps with the Q loss
+    ft_steps: int = 2_000_000        # FB-BT-FT: steps with the Q loss, after pre-training (the authors' 1M-step warm-up)
 
 @dataclass
 class EvalConfig:
@@ -155,7 +154,7 @@ PRESETS = {
               "fb.steps": 15_000, "fb.eval_every": 5_000, "fb.ckpt_every": 2_500, "fb.bf16": False,
               "fb.lr_b": 1e-4, "fb.lr_actor": 1e-4,   # point mass: 1e-6 is meant for 3M steps, at 15k nothing would move
               "pgft.steps": 1_000, "pgft.eval_every": 500, "pgft.ckpt_every": 500,
-              "bt.steps": 300, "bt.batch": 16, "bt.warmup": 0, "bt.ft_steps": 500,
+              "bt.steps": 300, "bt.batch": 16, "bt.ft_steps": 1_000,
               "pgft.pref_batch": 16,
               "eval.episodes": 10, "threads": 2},
     "smoke": {"data.episodes": 2, "data.rnd_hidden": 32, "data.rnd_rep_dim": 16, "data.rnd_batch": 32,
@@ -164,7 +163,7 @@ PRESETS = {
               "fb.steps": 20, "fb.eval_every": 10, "fb.ckpt_every": 10,
               "prefs.n_pairs": 50, "prefs.segment_len": 20, "prefs.pool_segments": 40,
               "pgft.steps": 10, "pgft.pref_batch": 16, "pgft.eval_every": 5, "pgft.ckpt_every": 5,
-              "bt.steps": 20, "bt.hidden": 32, "bt.batch": 8, "bt.warmup": 5, "bt.ft_steps": 10,
+              "bt.steps": 20, "bt.hidden": 32, "bt.batch": 8, "bt.ft_steps": 10,
               "eval.episodes": 2, "eval.reward_samples": 500, "threads": 1},
 }
 

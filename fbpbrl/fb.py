@@ -31,9 +31,9 @@ from .core import (Config, ConfigError, FBConfig, atomic_write_bytes, atomic_wri
 # %% auto #0
 __all__ = ['BATCH_KEYS', 'CKPT_FORMAT', 'RESUMABLE_FIELDS', 'measure_loss', 'ortho_loss', 'ensemble_uncertainty', 'actor_loss',
            'EnsembleLinear', 'EnsembleLayerNorm', 'sphere', 'BackwardMap', 'ForwardMap', 'Actor', 'init_weights_',
-           'noisy_action', 'FBModel', 'NonFiniteLoss', 'FBAgent', 'CheckpointError', 'save_checkpoint', 'Checkpoint',
-           'load_model', 'load_checkpoint', 'InMemoryTransitions', 'latest_checkpoint', 'with_last_good', 'pretrain',
-           'pretrain_main']
+           'noisy_action', 'FBModel', 'NonFiniteLoss', 'autocast', 'FBAgent', 'CheckpointError', 'save_checkpoint',
+           'Checkpoint', 'load_model', 'load_checkpoint', 'InMemoryTransitions', 'latest_checkpoint', 'with_last_good',
+           'CsvLog', 'pretrain', 'pretrain_main']
 
 # %% ../nbs/05_fb.ipynb #b995e22d
 def _offdiag_mean_sq(x: torch.Tensor) -> torch.Tensor:
@@ -259,7 +259,8 @@ class NonFiniteLoss(RuntimeError):
 
 BATCH_KEYS = ("obs", "action", "next_obs", "discount")
 
-def _autocast(device: torch.device, enabled: bool):
+def autocast(device: torch.device, enabled: bool):
+    "bf16 autocast on `device` when `enabled` (a no-op context otherwise)."
     return torch.autocast(device_type=device.type, dtype=torch.bfloat16, enabled=enabled)
 
 def _grad_norm(params) -> torch.Tensor:
@@ -321,12 +322,12 @@ class FBAgent:
         obs, action, next_obs = batch["obs"], batch["action"], batch["next_obs"]
         discount = cfg.discount * batch["discount"]                                   # n × 1
         with torch.no_grad():
-            with _autocast(self.device, cfg.bf16):
+            with autocast(self.device, cfg.bf16):
                 next_action = noisy_action(model.actor_net(next_obs, z), cfg.actor_noise, cfg.actor_noise_clip, self.gen)
                 target_f = self.target_f(next_obs, next_action, z)                   # ens × n × d
                 target_b = self.target_b(next_obs)                                   # n × d
             target_m = (target_f.float() @ target_b.T).mean(0)                       # n × n
-        with _autocast(self.device, cfg.bf16):
+        with autocast(self.device, cfg.bf16):
             f = model.f_net(obs, action, z)                                          # ens × n × d
             b = model.b_net(next_obs) if b_next is None else b_next                  # n × d
         f = f.float()
@@ -361,7 +362,7 @@ class FBAgent:
                   ) -> dict:
         "One TD3 actor step at z through the current F (gradients reach the actor only)."
         cfg, model = self.cfg, self.model
-        with _autocast(self.device, cfg.bf16):
+        with autocast(self.device, cfg.bf16):
             action = noisy_action(model.actor_net(obs, z), cfg.actor_noise, cfg.actor_noise_clip, self.gen)
             f = model.f_net(obs, action, z)                                          # ens × n × d
         q = (f.float() * z).sum(-1)                                                  # ens × n
@@ -393,7 +394,7 @@ class FBAgent:
               ) -> dict:
         "One FB pre-training update; returns float metrics."
         batch = self.to_tensors(batch)
-        with _autocast(self.device, self.cfg.bf16):
+        with autocast(self.device, self.cfg.bf16):
             b_next = self.model.b_net(batch["next_obs"])                             # n × d, computed once
         z = self.sample_train_z(b_next)
         out = self.fb_losses(batch, z, b_next=b_next)
@@ -605,7 +606,7 @@ def with_last_good(err: NonFiniteLoss, out_dir) -> NonFiniteLoss:
     good = latest_checkpoint(out_dir)
     return NonFiniteLoss(err.step, err.name, err.value, f"; last good checkpoint: {good if good else 'none'}")
 
-class _CsvLog:
+class CsvLog:
     "Append-only CSV with a fixed header; on resume, rows after `keep_until` are dropped first."
     def __init__(self, path: Path, keep_until: int | None = None):
         self.path, self.fields = path, None
@@ -660,8 +661,8 @@ def pretrain(dataset,                     # has obs_dim, action_dim and sample_t
         model = FBModel(dataset.obs_dim, dataset.action_dim, cfg.fb, seed=cfg.seed).to(pick_device(cfg.device))
         agent, data_rng, start = FBAgent(model, cfg.fb, seed=cfg.seed), rng(cfg.seed, "fb-batches"), 0
     out_dir.mkdir(parents=True, exist_ok=True); save_config(cfg, out_dir / "config.json")
-    train_log = _CsvLog(out_dir / "train.csv", keep_until=start if start else None)
-    eval_log = _CsvLog(out_dir / "eval.csv", keep_until=start if start else None)
+    train_log = CsvLog(out_dir / "train.csv", keep_until=start if start else None)
+    eval_log = CsvLog(out_dir / "eval.csv", keep_until=start if start else None)
     extra = {"dataset_fingerprint": fingerprint}
 
     def checkpoint(step):

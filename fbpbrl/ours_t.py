@@ -6,6 +6,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -13,7 +14,7 @@ import torch.nn as nn
 import torch.nn.functional as F
 from tqdm.auto import tqdm
 
-from .core import BTConfig, CPTSConfig, rng, torch_generator
+from .core import BTConfig, CPTSConfig, atomic_write_bytes, rng, torch_generator
 from .cpts import Certificate, solve_cpts
 from .data import transition_rows
 from .losses import logistic_pref_loss
@@ -96,6 +97,28 @@ class RewardEnsemble(nn.Module):
     def reward(self, obs: torch.Tensor, chunk: int = 1 << 15) -> torch.Tensor:
         "Ensemble-mean reward r̂(s') for n states → n."
         return torch.cat([self(obs[i:i + chunk]).mean(0) for i in range(0, len(obs), chunk)])
+
+    def save(self, path):
+        "Weights to one safetensors file (written atomically); the shape goes in its metadata."
+        from safetensors.torch import save
+        meta = {"obs_dim": self.W[0].shape[1], "members": self.members, "hidden": self.W[0].shape[2], "layers": len(self.W) - 1}
+        atomic_write_bytes(path, save({k: v.detach().contiguous() for k, v in self.state_dict().items()},
+                                      metadata={k: str(v) for k, v in meta.items()}))
+
+    @classmethod
+    def load(cls, path) -> "RewardEnsemble":
+        "A reward ensemble saved by `save`; a missing or malformed file gets one error naming it."
+        from safetensors import SafetensorError, safe_open
+        path = Path(path)
+        if not path.is_file(): raise FileNotFoundError(f"{path}: no BT reward model here")
+        try:
+            with safe_open(str(path), "pt") as f:
+                meta, state = f.metadata() or {}, {k: f.get_tensor(k) for k in f.keys()}
+            m = cls(**{k: int(meta[k]) for k in ("obs_dim", "members", "hidden", "layers")})
+            m.load_state_dict(state)
+        except (SafetensorError, KeyError, ValueError, RuntimeError) as e:
+            raise ValueError(f"{path}: not a BT reward model saved by RewardEnsemble.save ({type(e).__name__}: {str(e)[:120]})") from None
+        return m
 
 # %% ../nbs/06_cpts.ipynb #2cfd9f05
 def train_bt_reward(dataset,            # .observation, .episode_len, .obs_dim

@@ -17,7 +17,7 @@ from tqdm.auto import tqdm
 
 from .core import (Config, atomic_write_json, pick_device, read_json, rng, save_config, seed_everything,
                          set_threads)
-from .fb import (FBAgent, NonFiniteLoss, _CsvLog, _autocast, latest_checkpoint, load_checkpoint,
+from .fb import (FBAgent, NonFiniteLoss, CsvLog, autocast, latest_checkpoint, load_checkpoint,
                        noisy_action, save_checkpoint, sphere, with_last_good)
 from .losses import margin_loss, pref_logits, pref_loss
 from .ours_t import segment_next_rows
@@ -43,7 +43,7 @@ class PrefBatcher:
         device = torch.device(device)
         rows = np.concatenate([self.rows1[idx], self.rows2[idx]])                     # 2m × k
         obs = torch.as_tensor(np.asarray(self.obs[rows.reshape(-1)]), dtype=torch.float32, device=device)
-        with _autocast(device, bf16):
+        with autocast(device, bf16):
             b = b_net(obs)                                                            # (2m·k) × d
         b = b.float().reshape(2, len(idx), self.k, -1).mean(2)                        # 2 × m × d
         return b[0], b[1]
@@ -55,12 +55,13 @@ def pref_term(z, b1, b2, labels, variant, form, temperature, margin=1.0):
 
 @torch.no_grad()
 def pref_accuracy(b_net, batcher: PrefBatcher, z, idx, device, form="cosine", temperature=0.2) -> float:
-    "Fraction of strict pairs in `idx` ranked correctly by the logit of z (no rewards involved)."
+    "Fraction of strict pairs in `idx` ranked correctly by z (no rewards): by the logit of `form`, or, for form='margin', by distance to z."
     b1, b2 = batcher.embed(b_net, idx, device)
     y = batcher.labels[idx].to(device)
     strict = y != 0
     if not strict.any(): return float("nan")
-    lg = pref_logits(z, b1, b2, form=form, temperature=temperature)
+    if form == "margin": lg = (z - b2).norm(dim=-1) - (z - b1).norm(dim=-1)    # the margin loss prefers the nearer segment
+    else: lg = pref_logits(z, b1, b2, form=form, temperature=temperature)
     return (torch.sign(lg[strict]) == y[strict]).float().mean().item()
 
 # %% ../nbs/07_pgft.ipynb #3dac47e7
@@ -119,10 +120,11 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
     if variant == "bt" and reward_model is None: raise ValueError("variant 'bt' (FB-BT-FT) needs reward_model")
     if pg.selection not in ("final", "heldout"): raise ValueError(f"pgft.selection must be 'final' or 'heldout', got {pg.selection!r}")
     if pg.selection == "heldout" and heldout is None: raise ValueError("selection='heldout' needs held-out preference pairs")
-    out_dir = Path(out_dir); total = int(steps if steps is not None else pg.steps)
+    out_dir = Path(out_dir); total = int(steps if steps is not None else cfg.bt.ft_steps if variant == "bt" else pg.steps)
     set_threads(cfg.threads); seed_everything(cfg.seed)
     train, held = PrefBatcher(dataset, prefs), (PrefBatcher(dataset, heldout) if heldout is not None else None)
     form, tau = cfg.cpts.form, cfg.cpts.temperature
+    acc_form = "margin" if variant == "margin" else form                  # each variant ranks pairs by its own rule
     z_star = torch.nn.Parameter(sphere(torch.as_tensor(z0, dtype=torch.float32, device=device).reshape(-1)).clone())
     z_opt = torch.optim.Adam([z_star], lr=pg.lr_z)
     data_rng, start, best = rng(cfg.seed, "pgft-batches", variant), 0, None
@@ -142,8 +144,8 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
         _zopt_load(z_opt, ck.extra["z_opt"], device)
         data_rng, start, best = ck.data_rng, ck.step, ck.extra.get("best")
     out_dir.mkdir(parents=True, exist_ok=True); save_config(cfg, out_dir / "config.json")
-    train_log = _CsvLog(out_dir / "train.csv", keep_until=start if start else None)
-    eval_log = _CsvLog(out_dir / "eval.csv", keep_until=start if start else None)
+    train_log = CsvLog(out_dir / "train.csv", keep_until=start if start else None)
+    eval_log = CsvLog(out_dir / "eval.csv", keep_until=start if start else None)
     z_bt = None
 
     def extra():
@@ -166,8 +168,8 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
     def evaluate(step):
         nonlocal best
         z = current_z()
-        row = {"step": step, "train_pref_acc": pref_accuracy(agent.model.b_net, train, z, acc_idx, device, form, tau)}
-        if held is not None: row["heldout_pref_acc"] = pref_accuracy(agent.model.b_net, held, z, np.arange(held.n), device, form, tau)
+        row = {"step": step, "train_pref_acc": pref_accuracy(agent.model.b_net, train, z, acc_idx, device, acc_form, tau)}
+        if held is not None: row["heldout_pref_acc"] = pref_accuracy(agent.model.b_net, held, z, np.arange(held.n), device, acc_form, tau)
         row["hb_eig_min"], row["hb_eig_max"] = hb_eigs(agent.model.b_net, hb_obs, device)
         if eval_fn is not None: row.update(eval_fn(agent.model, z, step))
         eval_log.write(row)
@@ -185,7 +187,7 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
             batch = agent.to_tensors(dataset.sample_transitions(cfg.fb.batch_size, data_rng))
             n = batch["obs"].shape[0]
             z = current_z().expand(n, -1)                                     # n × d: every z is z*
-            with _autocast(device, cfg.fb.bf16):
+            with autocast(device, cfg.fb.bf16):
                 b_next = agent.model.b_net(batch["next_obs"])                 # n × d
             out = agent.fb_losses(batch, z, b_next=b_next)
             loss, parts = out["loss"], {"measure loss": out["measure"], "orthonormality loss": out["ortho"]}
