@@ -56,7 +56,7 @@ def stages(preset: str,                  # 'smoke' | 'quick' | 'paper'
             base = {"domain": d, "algo": algo, "preset": preset, "seed": seed}
             plan.append(Stage(f"collect_{d}_s{seed}", "20_collect.ipynb", base, threaded=True))
             plan.append(Stage(f"pretrain_{d}_s{seed}", "21_pretrain.ipynb", base, (f"collect_{d}_s{seed}",), threaded=True))
-    tasks = []
+    tasks, extra = [], []                   # the variant stages go last: the main table's stages finish first
     for seed in seeds:
         for d in domains:
             algo = "rnd" if preset == "paper" else MAIN_ALGO[d]
@@ -65,10 +65,10 @@ def stages(preset: str,                  # 'smoke' | 'quick' | 'paper'
                                    {"task_id": f"{d}_{t}", "algo": algo, "preset": preset, "seed": seed,
                                     "tsne": f"{d}_{t}" == "walker_walk"}, (f"pretrain_{d}_s{seed}",), threaded=True))
                 if variants and d == "walker":   # the maze's unrewarded rooms carry no signal for a comparison
-                    tasks.append(Stage(f"variants_{d}_{t}_s{seed}", "23_variants.ipynb",
+                    extra.append(Stage(f"variants_{d}_{t}_s{seed}", "23_variants.ipynb",
                                        {"task_id": f"{d}_{t}", "algo": algo, "preset": preset, "seed": seed},
                                        (f"task_{d}_{t}_s{seed}",), threaded=True))
-    plan += tasks
+    plan += tasks + extra
     plan.append(Stage("results", "30_results.ipynb", {"preset": preset, "seeds": ",".join(map(str, seeds))},
                       tuple(s.name for s in plan)))
     return plan
@@ -124,6 +124,7 @@ def run_stages(preset: str | None = None, # 'smoke' | 'quick' | 'paper'
     running, failed, t_unix = {}, [], {}                                        # name -> (stage, process, log file, timer start)
     t_start = time.perf_counter()
     bar = tqdm(total=len(plan), initial=len(done), desc="main job", unit="stage", disable=not echo or jobs == 1)
+    shown = None
     try:
         while todo or running:
             exclusive_running = any(st.exclusive for st, *_ in running.values())
@@ -138,7 +139,7 @@ def run_stages(preset: str | None = None, # 'smoke' | 'quick' | 'paper'
                 t_unix[st.name] = time.time()
                 running[st.name] = (st, _launch(st, root, threads if st.threaded or jobs > 1 else 0, kernel, log), log, time.perf_counter(), log_path)
                 todo.remove(st); exclusive_running = st.exclusive
-            if ", ".join(running) != bar.postfix: bar.set_postfix_str(", ".join(running))   # redraw only when it changes
+            if ", ".join(running) != shown: shown = ", ".join(running); bar.set_postfix_str(shown)   # redraw only on a change
             time.sleep(0.2)
             for name, (st, proc, log, t0, log_path) in list(running.items()):
                 if proc.poll() is None: continue

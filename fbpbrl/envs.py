@@ -39,11 +39,11 @@ from dm_env import specs
 from tqdm.auto import tqdm
 
 # %% auto #0
-__all__ = ['TASKS', 'ALL_TASKS', 'SUITE_DOMAIN', 'WALKER_SPEEDS', 'WALKER_SPIN', 'CHEETAH_SPEEDS', 'QUADRUPED_SPEEDS',
-           'QUADRUPED_JUMP', 'MAZE_GOALS', 'MAZE_GOAL_RADIUS', 'MAZE_START', 'MAZE_XML', 'OBS_DIM', 'ACTION_DIM',
-           'PHYSICS_DIM', 'CONTROL_DT', 'split_task', 'WalkerTask', 'CheetahTask', 'QuadrupedTask', 'MazePhysics',
-           'MazeReach', 'make_env', 'flatten_obs', 'obs_dim', 'action_dim', 'physics_dim', 'relabel', 'draw_maze',
-           'render_maze']
+__all__ = ['TASKS', 'ALL_TASKS', 'EPISODE_STEPS', 'SUITE_DOMAIN', 'WALKER_SPEEDS', 'WALKER_SPIN', 'CHEETAH_SPEEDS',
+           'QUADRUPED_SPEEDS', 'QUADRUPED_JUMP', 'MAZE_GOALS', 'MAZE_GOAL_RADIUS', 'MAZE_START', 'MAZE_XML', 'OBS_DIM',
+           'ACTION_DIM', 'PHYSICS_DIM', 'CONTROL_DT', 'split_task', 'WalkerTask', 'CheetahTask', 'QuadrupedTask',
+           'MazePhysics', 'MazeReach', 'make_env', 'flatten_obs', 'obs_dim', 'action_dim', 'physics_dim', 'relabel',
+           'draw_maze', 'render_maze']
 
 # %% ../nbs/02_envs.ipynb #9530c3e5
 class _DropSettotalmass(logging.Filter):
@@ -59,6 +59,7 @@ TASKS: dict[str, tuple[str, ...]] = {
     "pointmass": ("reach_top_left", "reach_top_right", "reach_bottom_left", "reach_bottom_right"),
 }
 ALL_TASKS: tuple[str, ...] = tuple(f"{d}_{t}" for d, ts in TASKS.items() for t in ts)
+EPISODE_STEPS = 1000                 # control steps per episode, every paper task (checked below for each domain)
 SUITE_DOMAIN = {"walker": "walker", "cheetah": "cheetah", "quadruped": "quadruped", "pointmass": "point_mass"}
 
 def split_task(task_id: str) -> tuple[str, str]:

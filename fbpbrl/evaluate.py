@@ -13,7 +13,7 @@ import torch
 from tqdm.auto import tqdm
 
 from .core import rng
-from .envs import action_dim, flatten_obs, make_env, obs_dim, physics_dim, split_task
+from .envs import EPISODE_STEPS, action_dim, flatten_obs, make_env, obs_dim, physics_dim, split_task
 
 # %% auto #0
 __all__ = ['episode_seed', 'Rollout', 'rollout', 'fb_policy', 'evaluate_fb', 'reward_sample', 'zero_shot_z', 'zero_shot_eval']
@@ -67,7 +67,7 @@ def rollout(domain: str,            # 'walker' | 'cheetah' | 'quadruped' | 'poin
     spec = envs[0].action_spec()
     lo, hi = spec.minimum.astype(np.float64), spec.maximum.astype(np.float64)
     O, A = obs_dim(domain), action_dim(domain)
-    T = int(round(envs[0]._step_limit))    # dm_control keeps the episode length private; 1000 for every paper task
+    T = EPISODE_STEPS                                           # 1000 for every paper task (02_envs checks it)
     obs = np.empty((n, O), np.float32)                          # current observations, n × O
     rewards = np.zeros((n, T), np.float32)
     returns = np.zeros(n, np.float64)
