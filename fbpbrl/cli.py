@@ -82,7 +82,8 @@ def _launch(st: Stage, root: Path, threads: int, kernel: str, log):
     params = {**st.parameters, **({"threads": threads} if st.threaded else {})}
     args = {"input_path": str(root / "nbs" / st.notebook), "output_path": str(root / "results" / "executed" / f"{st.name}.ipynb"),
             "parameters": params, "cwd": str(root / "nbs"), "kernel_name": kernel, "language": "python"}
-    env = {**os.environ, "OMP_NUM_THREADS": str(threads)} if threads else None
+    env = {**os.environ, **({"OMP_NUM_THREADS": str(threads)} if threads else {}),
+           **({"TQDM_MININTERVAL": "10"} if log is not None else {})}   # a log file needs no 10 redraws a second
     return subprocess.Popen([sys.executable, "-c", _CHILD, json.dumps(args)], stdout=log,
                             stderr=subprocess.STDOUT if log is not None else None, env=env, cwd=root)
 

@@ -56,6 +56,7 @@ def ours_t(model,                 # has .backward(obs) → n × d (an FBModel)
            prefs,                 # has .starts1, .starts2, .labels, .k (a PreferenceSet)
            cfg: CPTSConfig | None = None, # solver settings
            device="cpu",
+           seed: int = 0,          # form='metric': which dataset states estimate H_B
           ) -> tuple[torch.Tensor, Certificate]:
     "Ours-T: z* = argmin_z L_pref(z) over the preference pairs, F and B frozen."
     cfg = cfg or CPTSConfig()
@@ -63,7 +64,7 @@ def ours_t(model,                 # has .backward(obs) → n × d (an FBModel)
     b2 = embed_segments(model.backward, dataset.observation, prefs.starts2, prefs.k, dataset.episode_len, device=device)
     metric = None
     if cfg.form == "metric":                                             # H_B over a sample of the dataset
-        idx = rng(0, "H_B").choice(len(dataset.observation), size=min(len(dataset.observation), 50_000), replace=False)
+        idx = rng(seed, "H_B").choice(len(dataset.observation), size=min(len(dataset.observation), 50_000), replace=False)
         with torch.no_grad():
             Bs = model.backward(torch.as_tensor(np.asarray(dataset.observation[np.sort(idx)]), dtype=torch.float32, device=device)).double().cpu()
         metric = torch.linalg.inv(Bs.T @ Bs / len(Bs))
