@@ -115,6 +115,7 @@ def run_stages(preset: str | None = None, # 'smoke' | 'quick' | 'paper'
     if only and len(plan) != len(set(only)): raise SystemExit(f"unknown stage in {only}; stages are {[s.name for s in full]}")
     names = {s.name for s in plan}
     def record(st): return root / "results" / "stages" / f"{st.name}.json"
+    def log_of(name): return root / "results" / "logs" / f"{name}.log"
     def wanted(st): return {"preset": preset, "notebook": st.notebook, "parameters": st.parameters}
     done, summary, todo = set(), {}, []
     for st in plan:
@@ -122,7 +123,7 @@ def run_stages(preset: str | None = None, # 'smoke' | 'quick' | 'paper'
         if rec is not None and {k: rec.get(k) for k in wanted(st)} == wanted(st):
             done.add(st.name); summary[st.name] = rec; print(f"{st.name}: done earlier ({rec['wall_time_s']:.1f} s), skipping")
         else: todo.append(st)
-    running, failed, t_unix = {}, [], {}                                        # name -> (stage, process, log file, timer start)
+    running, failed = {}, []                       # name -> (stage, process, log file or None, perf_counter start, unix start)
     t_start = time.perf_counter()
     bar = tqdm(total=len(plan), initial=len(done), desc="main job", unit="stage", disable=not echo or jobs == 1)
     shown = None
@@ -133,16 +134,14 @@ def run_stages(preset: str | None = None, # 'smoke' | 'quick' | 'paper'
                 if failed or exclusive_running or len(running) >= jobs: break
                 if any(a in names and a not in done for a in st.after): continue
                 if st.exclusive and running: break                    # wait for the others to finish, then run it alone
-                log_path = root / "results" / "logs" / f"{st.name}.log"
-                log = open(log_path, "w") if (jobs > 1 or not echo) else None
+                log = open(log_of(st.name), "w") if (jobs > 1 or not echo) else None
                 msg = f"{st.name}: executing nbs/{st.notebook}" + (f" (log: results/logs/{st.name}.log)" if log else "")
                 (bar.write if jobs > 1 else print)(msg); sys.stdout.flush()
-                t_unix[st.name] = time.time()
-                running[st.name] = (st, _launch(st, root, threads if st.threaded or jobs > 1 else 0, kernel, log), log, time.perf_counter(), log_path)
+                running[st.name] = (st, _launch(st, root, threads, kernel, log), log, time.perf_counter(), time.time())
                 todo.remove(st); exclusive_running = st.exclusive
             if ", ".join(running) != shown: shown = ", ".join(running); bar.set_postfix_str(shown)   # redraw only on a change
             time.sleep(0.2)
-            for name, (st, proc, log, t0, log_path) in list(running.items()):
+            for name, (st, proc, log, t0, t0_unix) in list(running.items()):
                 if proc.poll() is None: continue
                 if log: log.close()
                 del running[name]
@@ -150,9 +149,9 @@ def run_stages(preset: str | None = None, # 'smoke' | 'quick' | 'paper'
                 if proc.returncode != 0:
                     failed.append(name)
                     (bar.write if jobs > 1 else print)(f"{name}: FAILED after {wall:.0f} s (exit {proc.returncode}); executed notebook: "
-                                                        f"results/executed/{name}.ipynb" + (f"\n{_tail(log_path)}" if log else ""))
+                                                        f"results/executed/{name}.ipynb" + (f"\n{_tail(log_of(name))}" if log else ""))
                     continue
-                rec = {**wanted(st), "wall_time_s": wall, "threads": threads, "jobs": jobs, "started_unix": t_unix[name],
+                rec = {**wanted(st), "wall_time_s": wall, "threads": threads, "jobs": jobs, "started_unix": t0_unix,
                        "finished_unix": time.time(), "finished": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
                 atomic_write_json(record(st), rec); summary[name] = rec; done.add(name); bar.update(1)
                 (bar.write if jobs > 1 else print)(f"{name}: {wall:.1f} s")

@@ -23,8 +23,8 @@ from .losses import margin_loss, pref_logits, pref_loss
 from .ours_t import segment_next_rows
 
 # %% auto #0
-__all__ = ['VARIANTS', 'PrefBatcher', 'pref_term', 'pref_accuracy', 'hb_eigs', 'realizability_mse', 'agent_from_pretrained',
-           'finetune', 'load_finetuned']
+__all__ = ['VARIANTS', 'PrefBatcher', 'pref_term', 'pref_accuracy', 'ranking_form', 'hb_eigs', 'realizability_mse', 'curve_eval',
+           'agent_from_pretrained', 'finetune', 'load_finetuned']
 
 # %% ../nbs/07_pgft.ipynb #23dae7c1
 VARIANTS = ("simclr", "margin", "bt")
@@ -64,6 +64,10 @@ def pref_accuracy(b_net, batcher: PrefBatcher, z, idx, device, form="cosine", te
     else: lg = pref_logits(z, b1, b2, form=form, temperature=temperature)
     return (torch.sign(lg[strict]) == y[strict]).float().mean().item()
 
+def ranking_form(variant: str, form: str) -> str:
+    "The rule by which a PG-FT variant ranks pairs (for `pref_accuracy`): distance for 'margin', else the SimCLR form."
+    return "margin" if variant == "margin" else form
+
 # %% ../nbs/07_pgft.ipynb #3dac47e7
 @torch.no_grad()
 def hb_eigs(b_net, obs_sample, device) -> tuple[float, float]:
@@ -79,6 +83,14 @@ def realizability_mse(b_net, next_obs, rewards, device) -> float:
     r = torch.as_tensor(np.asarray(rewards), dtype=torch.float64).reshape(-1, 1)
     w = torch.linalg.lstsq(b, r).solution
     return ((b @ w - r) ** 2).mean().item()
+
+def curve_eval(domain: str, task: str, episodes: int, seed: int, next_obs, rewards):
+    "An `eval_fn` for `finetune`'s learning curves: return with the true reward, and realizability on (next_obs, rewards)."
+    from .evaluate import evaluate_fb
+    def eval_fn(model, z, step):
+        r = evaluate_fb(model, z, domain, task, episodes, seed)
+        return {"return": r.mean, "realizability_mse": realizability_mse(model.b_net, next_obs, rewards, "cpu")}
+    return eval_fn
 
 # %% ../nbs/07_pgft.ipynb #bf408219
 def _zopt_state(opt) -> dict:
@@ -124,7 +136,7 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
     set_threads(cfg.threads); seed_everything(cfg.seed)
     train, held = PrefBatcher(dataset, prefs), (PrefBatcher(dataset, heldout) if heldout is not None else None)
     form, tau = cfg.cpts.form, cfg.cpts.temperature
-    acc_form = "margin" if variant == "margin" else form                  # each variant ranks pairs by its own rule
+    acc_form = ranking_form(variant, form)                                # each variant ranks pairs by its own rule
     z_star = torch.nn.Parameter(sphere(torch.as_tensor(z0, dtype=torch.float32, device=device).reshape(-1)).clone())
     z_opt = torch.optim.Adam([z_star], lr=pg.lr_z)
     data_rng, start, best = rng(cfg.seed, "pgft-batches", variant), 0, None
