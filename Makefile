@@ -1,5 +1,5 @@
 # fbpbrl: two commands on a fresh clone.
-#   make reproduce   install (if needed), then run the main job on the embedded default (quick preset)
+#   make reproduce   install (if needed), then run the main job with Snakemake (quick preset, two stages at a time)
 #   make test        install (if needed), then run every notebook's tests (nbdev_test)
 SHELL := /bin/bash
 # torch's OpenMP threads spin-wait by default, which slows 2-thread jobs 10-70x when another process shares the cores
@@ -11,8 +11,12 @@ BIN := $(VENV)/bin
 # torch 2.13.0 CPU build: the local wheel when present, else PyTorch's CPU index (never the multi-GB CUDA build).
 TORCH_WHEEL ?= $(firstword $(wildcard /opt/wheels/torch-2.13.0+cpu-*.whl))
 TORCH_SRC := $(if $(TORCH_WHEEL),$(TORCH_WHEEL),torch==2.13.0 --index-url https://download.pytorch.org/whl/cpu)
+# the main job's Snakemake config values, and extra snakemake flags in ARGS
 PRESET ?= quick
 SEEDS ?= 0
+SUITE ?= main
+VARIANTS ?=
+CORES ?= 2
 ARGS ?=
 
 .PHONY: install test reproduce export clean-nbs check-sync readme bench lab
@@ -28,9 +32,13 @@ $(VENV)/.installed: settings.ini setup.py
 test: install
 	$(BIN)/nbdev_test --n_workers 2 --timing --do_print
 
-# more seeds and the PG-FT variants: make reproduce SEEDS="0 1 2" ARGS=--variants
+# snakemake --cores $(CORES) --rerun-incomplete --config preset=$(PRESET) seeds=$(SEEDS) variants=... suite=$(SUITE) $(ARGS)
+# on the Snakefile, through `fbpbrl reproduce`, which first removes the lock left by a killed run (when no other
+# snakemake works here). More seeds and the PG-FT variants: make reproduce SEEDS="0 1 2" VARIANTS=1
+# A dry run: make reproduce ARGS=--dry-run; everything again: make reproduce ARGS=--forceall
 reproduce: install
-	$(BIN)/fbpbrl reproduce --preset $(PRESET) --seeds $(SEEDS) $(ARGS)
+	$(BIN)/fbpbrl reproduce --preset $(PRESET) --seeds $(SEEDS) --suite $(SUITE) --cores $(CORES) \
+	  $(if $(filter 1 true yes,$(VARIANTS)),--variants) -- $(ARGS)
 
 export: install
 	$(BIN)/nbdev_export

@@ -1,0 +1,257 @@
+# The reproduction DAG of fbpbrl: every stage executes one experiment notebook with papermill.
+#
+#   snakemake --cores 2                                     # the main job, quick preset, seed 0 (what `make reproduce` runs)
+#   snakemake --cores 2 --config preset=smoke seeds=0,1 variants=true
+#   snakemake --cores 2 --dry-run                           # what is stale, and why (--summary: per output file)
+#   snakemake --profile profiles/slurm --config preset=paper    # on a SLURM cluster
+#
+# Config values (--config key=value):
+#   preset    smoke | quick | paper (default quick)
+#   seeds     seeds of the per-seed stages: 0, "0,1,2" or "0 1 2" (default 0)
+#   variants  true: also the PG-FT variants of 23_variants (dot form, margin, FB-BT-FT) on the suite's variant domains
+#   suite     which tasks: "main" (default; point-mass maze and walker, 8 of the paper's 16 tasks). A "full" suite
+#             (all four domains) goes into SUITES below.
+#   domains   a subset of the suite's domains, e.g. domains=pointmass (default: all of them)
+#   threads   torch threads per stage (default: 1 on the CPU presets, so `--cores 2` runs two stages at once; 8 on paper)
+#
+# Staleness: Snakemake reruns a stage when its notebook, its papermill parameters, its shell command, or an fbpbrl
+# module the notebook imports (directly or through other fbpbrl modules, found with `ast` below) changed, and then
+# everything downstream of it. Inputs under 1 MB are compared by checksum, so a bare `touch` or an `nbdev_export`
+# that rewrites a module unchanged reruns nothing (add `--max-checksum-file-size 0` to go by modification times only).
+#
+# The checkpoint folders data/ and runs/ are deliberately NOT outputs: Snakemake deletes the declared outputs of a
+# job before rerunning it, and a stage that was killed must resume from its checkpoints inside the notebook.
+# A failed stage leaves no outputs (Snakemake removes them); its executed notebook is kept in results/failed/ and its
+# log in results/logs/.
+import ast
+import json
+import os
+import re
+import shlex
+import sys
+from pathlib import Path
+
+ROOT = Path(workflow.basedir)
+workdir: str(ROOT)
+# Stages import this checkout's package (the one whose modules the DAG tracks), also from a scratch clone.
+sys.path.insert(0, str(ROOT))
+os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])
+os.environ.setdefault("GOMP_SPINCOUNT", "10000")   # torch's OpenMP threads must not spin-wait when two stages share the cores
+
+try: from fbpbrl.config import PRESETS, DOMAINS, TASKS
+except ImportError:           # before the split of fbpbrl.config out of core/envs
+    from fbpbrl.core import PRESETS, DOMAINS
+    from fbpbrl.envs import TASKS
+
+# ---------------------------------------------------------------- suites
+# domains: whose tasks run; algo: the reward-free collector per domain on the CPU presets (the paper preset uses
+# RND everywhere); variant_domains: where `variants=true` adds the 23_variants stages.
+SUITES = {
+    # A quick-size RND run on the maze (100 episodes) never reaches the right-hand rooms (29% of cells, zero reward
+    # for three of its four tasks), so the maze uses the cheap 'sticky' random explorer. The maze's unrewarded rooms
+    # carry no signal for the variant comparison, so variants run on walker only.
+    "main": dict(domains=("pointmass", "walker"), algo={"pointmass": "sticky", "walker": "rnd"}, variant_domains=("walker",)),
+    # "full": dict(domains=DOMAINS, algo={...}, variant_domains=(...)),   # later: all 16 tasks of the paper
+}
+
+def _seeds(v):
+    "0 | '0,1,2' | '0 1 2' | [0, 1] -> (0, 1, 2); non-negative and unique."
+    items = v if isinstance(v, (list, tuple)) else re.split(r"[,\s]+", str(v).strip())
+    try: seeds = tuple(int(s) for s in items if str(s) != "")
+    except ValueError: raise ValueError(f"config seeds={v!r}: expected integers such as 0 or '0,1,2'") from None
+    if not seeds or min(seeds) < 0: raise ValueError(f"config seeds={v!r}: expected one or more non-negative integers")
+    if len(set(seeds)) != len(seeds): raise ValueError(f"config seeds={v!r}: duplicate seed")
+    return seeds
+
+def _bool(v):
+    if isinstance(v, bool): return v
+    if str(v).lower() in ("1", "true", "yes", "on"): return True
+    if str(v).lower() in ("0", "false", "no", "off", ""): return False
+    raise ValueError(f"config variants={v!r}: expected true or false")
+
+PRESET = str(config.get("preset", "quick"))
+if PRESET not in PRESETS: raise ValueError(f"config preset={PRESET!r}: expected one of {sorted(PRESETS)}")
+SUITE = str(config.get("suite", "main"))
+if SUITE not in SUITES: raise ValueError(f"config suite={SUITE!r}: expected one of {sorted(SUITES)}")
+SEEDS = _seeds(config.get("seeds", 0))
+VARIANTS = _bool(config.get("variants", False))
+PAPER = PRESET == "paper"
+THREADS = int(config.get("threads", 8 if PAPER else 1))
+if THREADS < 1: raise ValueError(f"config threads={THREADS}: expected a positive integer")
+GPU = 1 if PAPER else 0          # pre-training and the per-task stages use the GPU on the paper preset
+S = SUITES[SUITE]
+DOMS = tuple(S["domains"])
+if config.get("domains"):     # a subset of the suite's domains, e.g. domains=pointmass (the notebook's end-to-end test)
+    DOMS = tuple(d for d in re.split(r"[,\s]+", str(config["domains"]).strip()) if d)
+    if not set(DOMS) <= set(S["domains"]): raise ValueError(f"config domains={config['domains']!r}: the {SUITE} suite has {S['domains']}")
+
+def algo(domain): return "rnd" if PAPER else S["algo"][domain]
+
+# ---------------------------------------------------------------- code dependencies
+PKG = ROOT / "fbpbrl"
+
+def _imports(tree, here_pkg: bool):
+    "fbpbrl module names that an AST imports (`here_pkg`: relative imports are fbpbrl's own)."
+    mods = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            for a in node.names:
+                if a.name == "fbpbrl" or a.name.startswith("fbpbrl."): mods.add(a.name.split(".")[1] if "." in a.name else "__init__")
+        elif isinstance(node, ast.ImportFrom):
+            if node.level and here_pkg: base = node.module.split(".")[0] if node.module else None
+            elif node.module == "fbpbrl": base = None
+            elif node.module and node.module.startswith("fbpbrl."): base = node.module.split(".")[1]
+            else: continue
+            if base is None: mods.update(a.name for a in node.names)   # from fbpbrl import core / from . import core
+            else: mods.add(base)
+    return {m for m in mods if (PKG / f"{m}.py").exists()} | ({"__init__"} if mods else set())
+
+def _module_imports(name):
+    try: return _imports(ast.parse((PKG / f"{name}.py").read_text()), here_pkg=True)
+    except (OSError, SyntaxError, ValueError): return set()   # half-edited: the module itself is still an input
+
+def _notebook_imports(nb):
+    "fbpbrl modules imported by a notebook's code cells (IPython magics and shell lines dropped)."
+    mods = set()
+    try: cells = json.loads(Path(nb).read_text())["cells"]
+    except (OSError, ValueError, KeyError, TypeError): return mods   # not a notebook: the stage fails in papermill, with its log
+    for cell in cells:
+        if cell["cell_type"] != "code": continue
+        src = "".join(cell["source"])
+        src = "\n".join("" if l.lstrip().startswith(("%", "!")) else l for l in src.splitlines())
+        try: mods |= _imports(ast.parse(src), here_pkg=False)
+        except SyntaxError:       # a cell that is not plain Python: fall back to its import lines
+            for l in src.splitlines():
+                try: mods |= _imports(ast.parse(l.strip()), here_pkg=False)
+                except SyntaxError: pass
+    return mods
+
+def code_deps(notebook):
+    "Every fbpbrl/*.py the notebook imports, transitively (fbpbrl/_modidx.py excluded); the rules add the notebook itself."
+    nb = ROOT / "nbs" / notebook
+    todo, seen = list(_notebook_imports(nb)), set()
+    while todo:
+        m = todo.pop()
+        if m in seen or m == "_modidx": continue
+        seen.add(m); todo += _module_imports(m)
+    return [f"fbpbrl/{m}.py" for m in sorted(seen)]
+
+# ---------------------------------------------------------------- the stage command
+# `papermill -p` types its values (ints, floats, True/False); `-r` keeps strings strings. Parameter names and values
+# are those of the notebooks' `parameters` cells; the injected cell is what makes results reproducible.
+def papermill_args(params):
+    return " ".join(f"{'-r' if isinstance(v, str) else '-p'} {k} {shlex.quote(str(v))}" for k, v in params.items())
+
+PY = sys.executable
+# {params.pm}: the papermill parameters, which are also what Snakemake's params trigger compares (so they must not
+# depend on threads: a params function that asks for threads counts as "derived" and is not compared). {threads}
+# travels as OMP_NUM_THREADS and, in the notebooks that have a `threads` parameter (RUN_T), as `-p threads`; like
+# before, the thread count is not part of a stage's identity.
+def _run(threads_param):
+    return ("mkdir -p results/executed results/logs results/failed && "
+            "FBPBRL_STAGE=1 OMP_NUM_THREADS={threads} TQDM_MININTERVAL=10 " + PY + " -m papermill {input.nb} {output.nb} --cwd nbs -k python3 "
+            "--language python --no-progress-bar --log-output {params.pm}" + (" -p threads {threads}" if threads_param else "")
+            + " > {log} 2>&1 || {{ s=$?; cp -f {output.nb} results/failed/ 2>/dev/null; "   # {{ }}: a literal { } in the shell
+            "echo \"stage failed (exit $s): log {log}, notebook results/failed/\"; exit $s; }}")
+RUN, RUN_T = _run(False), _run(True)
+
+def pm(p): return lambda wildcards: papermill_args(p(wildcards))
+
+WC = dict(domain="|".join(DOMAINS), task="[a-z][a-z_]*[a-z]", seed=r"\d+")
+wildcard_constraints: **WC
+
+TASK_IDS = [(d, t) for d in DOMS for t in TASKS[d]]
+def task_jsons(): return [f"results/task_{d}_{t}_s{s}.json" for s in SEEDS for d, t in TASK_IDS]
+def variant_jsons():
+    return [f"results/variants_{d}_{t}_s{s}.json" for s in SEEDS for d, t in TASK_IDS if d in S["variant_domains"]] if VARIANTS else []
+
+# ---------------------------------------------------------------- rules
+rule all:
+    input:
+        "results/cpts_benchmark.json",
+        "results/executed/derivation.ipynb",
+        [f"results/data_{d}_s{s}.json" for s in SEEDS for d in DOMS],
+        [f"results/fb_{d}_s{s}.json" for s in SEEDS for d in DOMS],
+        task_jsons(), variant_jsons(),
+        "results/table_main.md", "results/table_main.csv"
+
+def _all_cores():
+    "--cores (the whole machine for a timing benchmark); THREADS where no --cores is given (--dag, cluster executors)."
+    try: return int(workflow.cores) if workflow.cores else THREADS
+    except Exception: return THREADS
+
+SMALL = PRESET == "smoke"
+CPTS_PARAMS = {"bench_pairs": 200 if SMALL else 2000, "bench_dim": 10 if SMALL else 100,
+               "adam_max_steps": 200 if SMALL else 5000, "results_file": "../results/cpts_benchmark.json"}
+
+# the solver timing benchmark: all cores, alone (threads = --cores)
+rule cpts_solver:
+    input: code_deps("04_cpts.ipynb"), nb="nbs/04_cpts.ipynb"
+    output: json="results/cpts_benchmark.json", nb="results/executed/cpts_solver.ipynb"
+    log: "results/logs/cpts_solver.log"
+    threads: _all_cores()
+    params: pm=papermill_args(CPTS_PARAMS)
+    shell: RUN
+
+# the loss derivation's checks (no parameters, no result file)
+rule derivation:
+    input: code_deps("03_losses.ipynb"), nb="nbs/03_losses.ipynb"
+    output: nb="results/executed/derivation.ipynb"
+    log: "results/logs/derivation.log"
+    threads: THREADS
+    params: pm=""
+    shell: RUN
+
+def base(w): return {"domain": w.domain, "algo": algo(w.domain), "preset": PRESET, "seed": int(w.seed)}
+
+rule collect:
+    input: code_deps("20_collect.ipynb"), nb="nbs/20_collect.ipynb"
+    output: json="results/data_{domain}_s{seed}.json", nb="results/executed/collect_{domain}_s{seed}.ipynb"
+    log: "results/logs/collect_{domain}_s{seed}.log"
+    threads: THREADS
+    params: pm=pm(base)
+    shell: RUN_T
+
+rule pretrain:
+    input: code_deps("21_pretrain.ipynb"), "results/data_{domain}_s{seed}.json", nb="nbs/21_pretrain.ipynb"
+    output: json="results/fb_{domain}_s{seed}.json", nb="results/executed/pretrain_{domain}_s{seed}.ipynb"
+    log: "results/logs/pretrain_{domain}_s{seed}.log"
+    threads: THREADS
+    resources: gpu=GPU
+    params: pm=pm(base)
+    shell: RUN_T
+
+def task_params(w):
+    tid = f"{w.domain}_{w.task}"
+    return {"task_id": tid, "algo": algo(w.domain), "preset": PRESET, "seed": int(w.seed), "tsne": tid == "walker_walk"}
+
+rule task:
+    input: code_deps("22_task.ipynb"), "results/fb_{domain}_s{seed}.json", nb="nbs/22_task.ipynb"
+    output: json="results/task_{domain}_{task}_s{seed}.json", nb="results/executed/task_{domain}_{task}_s{seed}.ipynb"
+    log: "results/logs/task_{domain}_{task}_s{seed}.log"
+    threads: THREADS
+    resources: gpu=GPU
+    params: pm=pm(task_params)
+    shell: RUN_T
+
+def variant_params(w): return {"task_id": f"{w.domain}_{w.task}", "algo": algo(w.domain), "preset": PRESET, "seed": int(w.seed)}
+
+# Ours-FT in the dot form, with the margin loss, and FB-BT-FT (23_variants' `variants` default)
+rule variants:
+    input: code_deps("23_variants.ipynb"), "results/task_{domain}_{task}_s{seed}.json", nb="nbs/23_variants.ipynb"
+    output: json="results/variants_{domain}_{task}_s{seed}.json", nb="results/executed/variants_{domain}_{task}_s{seed}.ipynb"
+    log: "results/logs/variants_{domain}_{task}_s{seed}.log"
+    threads: THREADS
+    resources: gpu=GPU
+    params: pm=pm(variant_params)
+    shell: RUN_T
+
+# the tables (figures/ copies and the plots are written too, but are not outputs: committed files)
+rule results:
+    input: code_deps("30_results.ipynb"), "nbs/paper_tables.csv", task_jsons(), variant_jsons(), nb="nbs/30_results.ipynb"
+    output: *(["results/table_variants.md"] if VARIANTS else []), md="results/table_main.md", csv="results/table_main.csv",
+            nb="results/executed/results.ipynb"
+    log: "results/logs/results.log"
+    threads: THREADS
+    params: pm=papermill_args({"preset": PRESET, "seeds": ",".join(map(str, SEEDS))})
+    shell: RUN
