@@ -21,11 +21,15 @@ ARGS ?=
 
 .PHONY: install test reproduce export clean-nbs check-sync readme bench lab
 
+# two steps: what the main job needs (`make reproduce` stops here), then the development tools (nbdev, jupyterlab, ...)
 install: $(VENV)/.installed
-$(VENV)/.installed: settings.ini setup.py
+$(VENV)/.installed-run: settings.ini setup.py
 	test -x $(PY) || python3 -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
 	$(PIP) install -q $(TORCH_SRC)
+	$(PIP) install -q -e .
+	touch $@
+$(VENV)/.installed: $(VENV)/.installed-run
 	$(PIP) install -q -e ".[dev]"
 	touch $@
 
@@ -36,7 +40,7 @@ test: install
 # on the Snakefile, through `fbpbrl reproduce`, which first removes the lock left by a killed run (when no other
 # snakemake works here). More seeds and the PG-FT variants: make reproduce SEEDS="0 1 2" VARIANTS=1
 # A dry run: make reproduce ARGS=--dry-run; everything again: make reproduce ARGS=--forceall
-reproduce: install
+reproduce: $(VENV)/.installed-run
 	$(BIN)/fbpbrl reproduce --preset $(PRESET) --seeds $(SEEDS) --suite $(SUITE) --cores $(CORES) \
 	  $(if $(filter 1 true yes,$(VARIANTS)),--variants) -- $(ARGS)
 

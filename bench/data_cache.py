@@ -59,10 +59,12 @@ def measure(cache: Path, batch: int) -> dict:
 
 
 def relabel_speed(root: Path, episodes: int) -> dict:
-    from fbpbrl.data import Dataset, collect
+    from fbpbrl.collect import collect
+    from fbpbrl.config import get_config
+    from fbpbrl.data import Dataset
     res = {}
     for domain, task in (("walker", "walker_walk"), ("pointmass", "pointmass_reach_top_right")):
-        col = collect(domain, "random", episodes * 1000, root / domain, seed=0, preset="quick", progress=False)
+        col = collect(domain, "random", episodes * 1000, root / domain, get_config("quick").data, seed=0, progress=False)
         ds = Dataset.from_episodes(col, progress=False)
         t0 = time.perf_counter(); ds.rewards_for(task, progress=False); dt = time.perf_counter() - t0
         res[task] = {"states": ds.n_transitions, "states_per_s": ds.n_transitions / dt}

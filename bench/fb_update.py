@@ -30,7 +30,7 @@ import numpy as np
 import torch
 from torch.utils.flop_counter import FlopCounterMode
 
-from fbpbrl.core import get_config
+from fbpbrl.config import get_config
 from fbpbrl.fb import FBAgent, FBModel
 
 
