@@ -124,6 +124,14 @@ def solve_cpts(b1: torch.Tensor,      # n × d mean embeddings B̄(σ¹)
     if not torch.isin(y, torch.tensor([1.0, -1.0, 0.0], dtype=torch.float64)).all(): raise ValueError("labels must be in {1, -1, 0}")
     if not (torch.isfinite(b1).all() and torch.isfinite(b2).all()): raise ValueError("segment embeddings contain NaN or inf")
     n, d = b1.shape
+    if n == 0 or d == 0: raise ValueError(f"need at least one pair and d ≥ 1, got {n} pairs of dimension {d}")
+    if not (math.isfinite(temperature) and temperature > 0):   # τ < 0 would flip every preference, τ = 0 divide by zero
+        raise ValueError(f"temperature must be a positive finite number, got {temperature}")
+    if not (math.isfinite(l2) and l2 >= 0): raise ValueError(f"l2 must be a finite number ≥ 0, got {l2}")
+    if not (tol > 0 and math.isfinite(tol)) or int(max_iter) < 1: raise ValueError(f"need tol > 0 and max_iter ≥ 1, got tol={tol}, max_iter={max_iter}")
+    if not (y != 0).any(): raise ValueError(f"all {n} labels are ties: they say nothing about the direction of z")
+    if metric is not None and (tuple(torch.as_tensor(metric).shape) != (d, d) or not torch.isfinite(torch.as_tensor(metric)).all()):
+        raise ValueError(f"metric must be a finite {d} × {d} matrix (H_B⁻¹), got shape {tuple(torch.as_tensor(metric).shape)}")
     sphere = sphere or form == "cosine"
     X = design(b1.double(), b2.double(), form, None if metric is None else torch.as_tensor(metric).double(), temperature)
     p, w = soft_label(y), _tie_weights(y, ties)
