@@ -8,6 +8,7 @@ from __future__ import annotations
 import dataclasses
 import os
 import typing
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -202,12 +203,34 @@ def _from_dict(cls, d: dict, prefix: str, src: str):
     kw = {k: _check_value(v, hints[k], (prefix + "." if prefix else "") + k, src) for k, v in d.items()}
     return cls(**kw)
 
+def _missing(cls, d: dict, prefix: str) -> list[str]:
+    "Dotted names of the fields of `cls` that `d` leaves out (a missing section counts as all of its fields)."
+    out = []
+    for f in dataclasses.fields(cls):
+        name, tp = prefix + f.name, _hints(cls)[f.name]
+        if dataclasses.is_dataclass(tp): out += _missing(tp, d.get(f.name, {}) if isinstance(d.get(f.name), dict) else {}, name + ".")
+        elif f.name not in d: out.append(name)
+    return out
+
 def config_from_dict(d: dict, # nested dict, e.g. parsed JSON
                      src: str = "<dict>", # name used in error messages (a file path)
+                     upgrade: bool = False, # fill missing fields from the file's own preset and domain (old files)
                     ) -> Config:
-    "Build a `Config` from a nested dict, rejecting unknown or mistyped fields."
+    "Build a `Config` from a nested dict, rejecting unknown, mistyped or (unless `upgrade`) missing fields."
     if not isinstance(d, dict): raise ConfigError(f"{src}: top level must be an object")
-    return _from_dict(Config, d, "", src)
+    cfg = _from_dict(Config, d, "", src)
+    missing = _missing(Config, d, "")
+    if missing and not upgrade:
+        raise ConfigError(f"{src}: field '{missing[0]}' missing ({len(missing)} in all); a file written by an older version "
+                          f"can be read with load_config(path, upgrade=True), which fills them from its preset {cfg.preset!r}")
+    if missing:                                                             # the documented upgrade path, never silent
+        base = get_config(cfg.preset, cfg.domain, cfg.seed)
+        for name in missing:
+            obj = base
+            for part in name.split("."): obj = getattr(obj, part)
+            set_field(cfg, name, obj, src)
+        warnings.warn(f"{src}: filled {len(missing)} missing field(s) from preset {cfg.preset!r}: {', '.join(missing)}", stacklevel=2)
+    return cfg
 
 def config_to_dict(cfg: Config) -> dict: return dataclasses.asdict(cfg)
 
@@ -280,5 +303,5 @@ class Layout:
 
 # %% ../nbs/01_config.ipynb #b59258e4
 def save_config(cfg: Config, path): return atomic_write_json(path, config_to_dict(cfg))
-def load_config(path) -> Config: return config_from_dict(read_json(path), str(path))
+def load_config(path, upgrade: bool = False) -> Config: return config_from_dict(read_json(path), str(path), upgrade)
 

@@ -25,9 +25,10 @@ from .core import atomic_write_bytes, atomic_write_json, atomic_write_text, read
 from .config import Config, load_config, save_config
 
 # %% auto #0
-__all__ = ['STATE_FORMAT', 'NonFiniteLoss', 'CheckpointError', 'sha256', 'write_state', 'State', 'read_manifest', 'read_verified',
-           'read_state', 'require', 'optim_state', 'load_optim_state', 'prefixed', 'unprefixed', 'np_rng_state',
-           'np_rng_from_state', 'set_torch_gen_state', 'CsvLog', 'latest_checkpoint', 'with_last_good', 'Run']
+__all__ = ['STATE_FORMAT', 'NonFiniteLoss', 'CheckpointError', 'NonFiniteState', 'sha256', 'write_state', 'State',
+           'read_manifest', 'read_verified', 'read_state', 'require', 'optim_state', 'load_optim_state', 'prefixed',
+           'unprefixed', 'np_rng_state', 'np_rng_from_state', 'set_torch_gen_state', 'CsvLog', 'latest_checkpoint',
+           'with_last_good', 'Run']
 
 # %% ../nbs/02_runs.ipynb #079d1986
 class NonFiniteLoss(RuntimeError):
@@ -42,6 +43,11 @@ class NonFiniteLoss(RuntimeError):
 class CheckpointError(ValueError):
     "A checkpoint folder that is incomplete, corrupted, or does not match the requested config."
 
+class NonFiniteState(CheckpointError):
+    "A state to save or load holds NaN/inf (e.g. weights after an update with an infinite step size)."
+    def __init__(self, msg: str, tensor: str = ""):   # tensor: '<file stem>.<name>' of the first bad tensor
+        super().__init__(msg); self.tensor = tensor
+
 # %% ../nbs/02_runs.ipynb #44d4634b
 STATE_FORMAT = 1
 
@@ -55,8 +61,13 @@ def write_state(path,                          # folder to create (replaced atom
                 step: int = 0,                 # completed updates
                 json: dict | None = None,      # {file stem: JSON-able dict} → <stem>.json
                ) -> Path:
-    "Write a verified state folder atomically."
-    path = Path(path); path.parent.mkdir(parents=True, exist_ok=True)
+    "Write a verified state folder atomically; refuses NaN/inf in a floating-point tensor (`NonFiniteState`)."
+    path = Path(path)
+    for stem, ts in tensors.items():                    # a state that cannot be resumed must never become the last good one
+        for k, v in ts.items():
+            if v.is_floating_point() and not torch.isfinite(v).all():
+                raise NonFiniteState(f"{path}: tensor '{stem}.{k}' holds NaN or inf; refusing to write this state", f"{stem}.{k}")
+    path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.parent / f".{path.name}.tmp-{os.getpid()}-{time.monotonic_ns()}"
     tmp.mkdir()
     try:
@@ -138,6 +149,8 @@ def read_state(path,                     # a folder written by `write_state`
         if ext == "safetensors":
             try: tensors[stem] = st_load(data)
             except (SafetensorError, ValueError, RuntimeError) as e: raise CheckpointError(f"{path / name}: not a valid safetensors file ({e})") from None
+            bad = next((k for k, v in tensors[stem].items() if v.is_floating_point() and not torch.isfinite(v).all()), None)
+            if bad is not None: raise NonFiniteState(f"{path / name}: tensor '{bad}' holds NaN or inf", f"{stem}.{bad}")
         elif name == "config.json": config = load_config(path / name)
         elif ext == "json":
             try: jsons[stem] = read_json(path / name)
@@ -276,7 +289,8 @@ class Run:
 
     def checkpoint(self, step: int, name: str | None = None) -> Path:
         "Save checkpoint `step_<step>` and point latest.json at it (a `name`d one, e.g. 'final', is not 'latest')."
-        p = self.save(self.out_dir / "checkpoints" / (name or f"step_{step:09d}"), step)
+        try: p = self.save(self.out_dir / "checkpoints" / (name or f"step_{step:09d}"), step)
+        except NonFiniteState as e: raise NonFiniteLoss(step, f"the state after this update (tensor '{e.tensor}')", float("nan")) from None
         if name is None: atomic_write_json(self.out_dir / "checkpoints" / "latest.json", {"dir": p.name, "step": step})
         return p
 
