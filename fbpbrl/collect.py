@@ -18,7 +18,7 @@ import torch.nn.functional as F
 from tqdm.auto import tqdm
 
 from .core import atomic_write_bytes, atomic_write_json, read_json, rng
-from .runs import (CheckpointError, load_optim_state, np_rng_from_state, np_rng_state, optim_state, prefixed, read_state,
+from .runs import (CheckpointError, load_optims_state, np_rng_from_state, np_rng_state, optims_state, prefixed, read_state,
                          require, set_torch_gen_state, unprefixed, write_state)
 from .config import DOMAINS, TASKS, DataConfig, get_config
 from .envs import flatten_obs, make_env
@@ -145,9 +145,7 @@ class RNDExplorer:
              **extra):         # JSON-able fields kept with it (`collect`: episodes_done)
         "Atomically write the whole explorer state to one state folder."
         weights = {k: v for m, mod in self._modules().items() for k, v in prefixed(f"{m}.", mod.state_dict()).items()}
-        opt_t, opt_j = {}, {}
-        for name, o in self.opt.items():
-            t, opt_j[name] = optim_state(o); opt_t.update(prefixed(f"{name}.", t))
+        opt_t, opt_j = optims_state(self.opt)
         meta = {"steps": self.steps, "updates": self.updates, "obs_moments": self.obs_moments.state(),
                 "err_moments": self.err_moments.state(), "act_gen": np_rng_state(self.act_gen),
                 "replay_gen": np_rng_state(self.replay_gen), "config": asdict(self.cfg), **extra}
@@ -165,9 +163,7 @@ class RNDExplorer:
         for m, mod in self._modules().items():
             try: mod.load_state_dict(unprefixed(f"{m}.", st.tensors["weights"]))
             except RuntimeError as e: raise CheckpointError(f"{path / 'weights.safetensors'}: module '{m}' does not fit ({str(e)[:200]})") from None
-        for name, o in self.opt.items():
-            load_optim_state(o, unprefixed(f"{name}.", st.tensors["optim"]), require(st.json["optim"], name, path / "optim.json"),
-                             f"{path / 'optim.safetensors'}: optimiser '{name}'")
+        load_optims_state(self.opt, st.tensors["optim"], st.json["optim"], path)
         set_torch_gen_state(self.torch_gen, require(st.tensors["rng"], "torch_gen", path / "rng.safetensors"), path / "rng.safetensors")
         self.obs_moments.load(info["obs_moments"]); self.err_moments.load(info["err_moments"])
         self.act_gen = np_rng_from_state(info["act_gen"], f"{mf}: field 'act_gen'")

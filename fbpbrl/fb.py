@@ -22,8 +22,8 @@ import torch.nn.functional as F
 from .core import atomic_write_json, pick_device, read_json, rng, seed_everything, set_threads, torch_generator
 from .config import Config, ConfigError, FBConfig, get_config
 # CheckpointError, CsvLog, NonFiniteLoss, latest_checkpoint, with_last_good live in fbpbrl.runs; importable from here too
-from .runs import (STATE_FORMAT, CheckpointError, CsvLog, NonFiniteLoss, Run, latest_checkpoint, load_optim_state, np_rng_from_state,
-                         np_rng_state, optim_state, prefixed, read_state, require, set_torch_gen_state, sha256 as _sha256, unprefixed,
+from .runs import (STATE_FORMAT, CheckpointError, CsvLog, NonFiniteLoss, Run, latest_checkpoint, load_optim_state, load_optims_state, np_rng_from_state,
+                         np_rng_state, optim_state, optims_state, prefixed, read_state, require, set_torch_gen_state, sha256 as _sha256, unprefixed,
                          with_last_good, write_state)
 from .losses import hb_estimate, project_sphere
 
@@ -412,9 +412,7 @@ def save_checkpoint(path,                 # checkpoint folder to create (replace
     "Write a complete, verifiable checkpoint of `agent` atomically."
     weights = {**prefixed("model.", agent.model.state_dict()), **prefixed("target_f.", agent.target_f.state_dict()),
                **prefixed("target_b.", agent.target_b.state_dict())}
-    opt_t, opt_j = {}, {}
-    for name in _OPTIMS:
-        t, opt_j[name] = optim_state(getattr(agent, name)); opt_t.update(prefixed(f"{name}.", t))
+    opt_t, opt_j = optims_state({name: getattr(agent, name) for name in _OPTIMS})
     meta = {"agent_step": agent.step, "obs_dim": agent.model.obs_dim, "action_dim": agent.model.action_dim,
             "data_rng": np_rng_state(data_rng) if data_rng is not None else None, "extra": extra or {}}
     return write_state(path, {"weights": weights, "optim": opt_t, "rng": {"agent_gen": agent.gen.get_state()}, **(tensors or {})},
@@ -482,9 +480,7 @@ def load_checkpoint(path,                  # a folder written by `save_checkpoin
     agent = FBAgent(model, use.fb, seed=use.seed)
     wfile, w = path / "weights.safetensors", st.tensors["weights"]
     _load_module(model, w, "model.", wfile); _load_module(agent.target_f, w, "target_f.", wfile); _load_module(agent.target_b, w, "target_b.", wfile)
-    for name in _OPTIMS:
-        info = require(st.json["optim"], name, path / "optim.json")
-        load_optim_state(getattr(agent, name), unprefixed(f"{name}.", st.tensors["optim"]), info, f"{path / 'optim.safetensors'}: optimiser '{name}'")
+    load_optims_state({name: getattr(agent, name) for name in _OPTIMS}, st.tensors["optim"], st.json["optim"], path)
     rfile = path / "rng.safetensors"
     set_torch_gen_state(agent.gen, require(st.tensors["rng"], "agent_gen", rfile), rfile)
     agent.step = int(st.meta.get("agent_step", st.step))

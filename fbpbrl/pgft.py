@@ -222,7 +222,7 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
             if step % pg.ckpt_every == 0 or step == total: run.checkpoint(step)
             bar.update(1)
     run.finish(step)
-    final = run.checkpoint(step, "final")
+    run.checkpoint(step, "final")
     chosen = {"rule": pg.selection, "step": step if pg.selection == "final" else (best or {}).get("step", step),
               "dir": "final" if pg.selection == "final" or best is None else "selected"}
     summary = {"variant": variant, "steps": step, "selection": chosen, "best_heldout": best,

@@ -27,8 +27,8 @@ from .config import Config, load_config, save_config
 # %% auto #0
 __all__ = ['STATE_FORMAT', 'NonFiniteLoss', 'CheckpointError', 'NonFiniteState', 'sha256', 'write_state', 'State',
            'read_manifest', 'read_verified', 'read_state', 'require', 'optim_state', 'load_optim_state', 'prefixed',
-           'unprefixed', 'np_rng_state', 'np_rng_from_state', 'set_torch_gen_state', 'CsvLog', 'latest_checkpoint',
-           'with_last_good', 'Run']
+           'unprefixed', 'optims_state', 'load_optims_state', 'np_rng_state', 'np_rng_from_state',
+           'set_torch_gen_state', 'CsvLog', 'latest_checkpoint', 'with_last_good', 'Run']
 
 # %% ../nbs/02_runs.ipynb #079d1986
 class NonFiniteLoss(RuntimeError):
@@ -202,6 +202,23 @@ def prefixed(prefix: str, d: dict) -> dict:
 def unprefixed(prefix: str, d: dict) -> dict:
     "The entries of `d` under `prefix`, with it stripped."
     return {k[len(prefix):]: v for k, v in d.items() if k.startswith(prefix)}
+
+def optims_state(opts: dict) -> tuple[dict, dict]:
+    "Several named optimisers at once: tensors `<name>.<idx>.<key>` for one file, JSON `{name: ...}` for another."
+    tensors, info = {}, {}
+    for name, opt in opts.items():
+        t, info[name] = optim_state(opt); tensors.update(prefixed(f"{name}.", t))
+    return tensors, info
+
+def load_optims_state(opts: dict,     # {name: optimiser} to restore
+                      tensors: dict,  # the tensor file written from `optims_state`
+                      info: dict,     # its JSON part
+                      folder: Path,   # the state folder (names optim.safetensors / optim.json in errors)
+                     ):
+    "Restore several named optimisers saved by `optims_state`."
+    for name, opt in opts.items():
+        load_optim_state(opt, unprefixed(f"{name}.", tensors), require(info, name, Path(folder) / "optim.json"),
+                         f"{Path(folder) / 'optim.safetensors'}: optimiser '{name}'")
 
 # %% ../nbs/02_runs.ipynb #5f14c782
 _BIT_GENERATORS = {"PCG64": np.random.PCG64, "PCG64DXSM": np.random.PCG64DXSM, "Philox": np.random.Philox,
