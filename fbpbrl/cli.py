@@ -14,7 +14,8 @@ import sys
 from pathlib import Path
 
 from .core import repo_root
-from .config import DOMAINS, PRESETS, TASKS, Layout, default_preset, get_config
+from .config import DOMAINS, PRESETS, TASKS, Layout, default_preset, get_config, set_field
+from .errors import ConfigError, FBPbRLError, one_line
 
 # %% auto #0
 __all__ = ['snakemake_command', 'reproduce', 'parser', 'main']
@@ -32,14 +33,14 @@ def snakemake_command(preset: str | None = None, # 'smoke' | 'quick' | 'paper' (
                      ) -> list[str]:
     "The `snakemake` command line of the main job; a bad value raises `ValueError` with one clear line."
     preset = preset or default_preset()
-    if preset not in PRESETS: raise ValueError(f"--preset {preset}: expected one of {sorted(PRESETS)}")
-    if int(cores) < 1: raise ValueError(f"--cores {cores}: expected at least 1")
-    if int(gpus) < 0: raise ValueError(f"--gpus {gpus}: expected 0 or more")
+    if preset not in PRESETS: raise ConfigError(f"--preset {preset}: expected one of {sorted(PRESETS)}")
+    if int(cores) < 1: raise ConfigError(f"--cores {cores}: expected at least 1")
+    if int(gpus) < 0: raise ConfigError(f"--gpus {gpus}: expected 0 or more")
     seeds = [int(s) for s in seeds]
-    if not seeds or min(seeds) < 0: raise ValueError(f"--seeds {seeds}: expected one or more non-negative integers")
+    if not seeds or min(seeds) < 0: raise ConfigError(f"--seeds {seeds}: expected one or more non-negative integers")
     if len(set(seeds)) != len(seeds):
-        raise ValueError(f"--seeds {' '.join(map(str, seeds))}: duplicate seed {next(s for s in seeds if seeds.count(s) > 1)}")
-    if not suite or "=" in suite or " " in suite: raise ValueError(f"--suite {suite!r}: expected a suite name such as main")
+        raise ConfigError(f"--seeds {' '.join(map(str, seeds))}: duplicate seed {next(s for s in seeds if seeds.count(s) > 1)}")
+    if not suite or "=" in suite or " " in suite: raise ConfigError(f"--suite {suite!r}: expected a suite name such as main")
     cfg = {"preset": preset, "seeds": ",".join(map(str, seeds)), "variants": str(bool(variants)).lower(), "suite": suite,
            **(config or {})}
     return ([sys.executable, "-m", "snakemake", "--cores", str(cores), "--resources", f"gpu={gpus}", "--rerun-incomplete"]
@@ -73,7 +74,7 @@ def reproduce(preset: str | None = None, seeds=(0,), variants: bool = False, sui
     (root / ".snakemake").mkdir(exist_ok=True)
     with open(root / ".snakemake" / "fbpbrl-reproduce.lock", "w") as lock:   # one `fbpbrl reproduce` per checkout
         try: fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError: raise ValueError(f"another `fbpbrl reproduce` is running in {root}") from None
+        except BlockingIOError: raise ConfigError(f"another `fbpbrl reproduce` is running in {root}") from None
         kw = dict(cwd=root, stdout=out, stderr=subprocess.STDOUT if out is not None else None, pass_fds=(lock.fileno(),))
         if any((root / ".snakemake" / "locks").glob("*")) and not _snakemake_running(root):
             # a killed run (kill -9, a lost terminal) leaves Snakemake's lock behind: nobody else is working here
@@ -94,6 +95,9 @@ def _collect(a):
 def _prefs(a):
     from fbpbrl.prefs import domain_of, make_preferences
     cfg = get_config(a.preset, domain_of(a.task), a.seed)
+    if a.pairs is not None and a.pairs < 1: raise ConfigError(f"--pairs {a.pairs}: expected a positive number of pairs")
+    if a.noise is not None and not 0 <= a.noise <= 1: raise ConfigError(f"--noise {a.noise}: expected a probability in [0, 1]")
+    if a.out and Path(a.out).is_dir(): raise ConfigError(f"--out {a.out}: is a folder; expected the .npz file to write")
     print(make_preferences(a.data, a.task, cfg.prefs, protocol=a.protocol, noise=a.noise, out=a.out, seed=a.seed,
                            n_pairs=a.pairs))
 
@@ -101,11 +105,21 @@ def _pretrain(a):
     from fbpbrl.data import Dataset, collection_info
     from fbpbrl.evaluate import zero_shot_eval
     from fbpbrl.fb import pretrain
-    from fbpbrl.runs import latest_checkpoint
-    cfg, ds = get_config(a.preset, a.domain, a.seed), Dataset.open(a.data)
-    if a.steps is not None: cfg.fb.steps = a.steps
+    from fbpbrl.runs import latest_checkpoint, read_manifest
+    cfg = get_config(a.preset, a.domain, a.seed)
+    if a.steps is not None: set_field(cfg, "fb.steps", a.steps, "--steps")              # checked: an integer ≥ 0
     algo = (collection_info(Path(a.data).parent) or {}).get("algo", "data")     # names the run as the main job does
     out = Path(a.out) if a.out else Layout(Path.cwd()).fb_run(a.domain, algo, cfg.preset, a.seed)
+    if out.exists() and not out.is_dir(): raise ConfigError(f"--out {out}: is a file, not a run folder")
+    last = latest_checkpoint(out)                    # decide before anything is written (or the data is opened)
+    if a.resume and last is None: raise ConfigError(f"--resume: {out} holds no checkpoint to resume (a typo in --out?)")
+    if not a.resume and last is not None:
+        raise ConfigError(f"--out {out}: already holds a run (latest {last.name}); pass --resume to continue it, or choose another --out")
+    if a.resume:
+        at = read_manifest(last)["step"]
+        if cfg.fb.steps < at: raise ConfigError(f"--steps {cfg.fb.steps}: the run in {out} is already at step {at}")
+        if cfg.fb.steps == at: print(f"fbpbrl pretrain: {out} is already complete at step {at}; nothing to do"); print(last); return
+    ds = Dataset.open(a.data)
     tasks = [f"{a.domain}_{t}" for t in TASKS[a.domain]]
     def eval_fn(model, step):                     # zero-shot returns with the true reward (the FB column), to eval.csv
         res = zero_shot_eval(model, ds, tasks, cfg.eval.reward_samples, cfg.eval.episodes, a.seed)
@@ -121,6 +135,7 @@ def _reproduce(a):
 
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="fbpbrl", description="FB-PbRL: offline preference-based RL on Forward-Backward representations.")
+    p.add_argument("--debug", action="store_true", help="show the full traceback of an error instead of one line")
     sub = p.add_subparsers(dest="cmd", required=True)
     presets = sorted(PRESETS)
 
@@ -168,11 +183,14 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--dry-run", "-n", action="store_true", help="list what would run, and why")
     r.add_argument("snakemake_args", nargs=argparse.REMAINDER, help="after --: more snakemake arguments")
     r.set_defaults(fn=_reproduce)
+    for s in (c, q, t, r):                           # `--debug` also after the command (`fbpbrl pretrain ... --debug`)
+        s.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help="show the full traceback of an error")
     return p
 
 def main(argv=None):
-    "Entry point of the `fbpbrl` console script."
+    "Entry point of the `fbpbrl` console script: a refusal is one line on stderr and exit status 2 (`--debug`: the traceback)."
     args = parser().parse_args(argv)
     try: args.fn(args)
-    except (ValueError, FileNotFoundError, KeyError) as e:   # bad input: one clear line
-        print(f"fbpbrl {args.cmd}: error: {e}", file=sys.stderr); sys.exit(2)
+    except (FBPbRLError, ValueError, OSError) as e:   # bad input, a file problem, a run gone non-finite: one clear line
+        if args.debug: raise
+        print(f"fbpbrl {args.cmd}: error: {one_line(e)}", file=sys.stderr); sys.exit(2)

@@ -6,7 +6,9 @@
 from __future__ import annotations
 
 import copy
+import fcntl
 import math
+import shutil
 import time
 from dataclasses import asdict
 from pathlib import Path
@@ -18,10 +20,11 @@ import torch.nn.functional as F
 from tqdm.auto import tqdm
 
 from .core import atomic_write_bytes, atomic_write_json, read_json, rng
-from .runs import (CheckpointError, load_optims_state, np_rng_from_state, np_rng_state, optims_state, prefixed, read_state,
+from .runs import (CheckpointError, clean_temp, load_optims_state, np_rng_from_state, np_rng_state, optims_state, prefixed, read_state,
                          require, set_torch_gen_state, unprefixed, write_state)
-from .config import DOMAINS, TASKS, DataConfig, get_config
-from .envs import flatten_obs, make_env
+from .config import DOMAINS, TASKS, DataConfig, check_config, get_config
+from .errors import ConfigError
+from .envs import action_dim, flatten_obs, make_env, obs_dim, physics_dim
 from .data import (EPISODE_LEN, FIELDS, DataError, Dataset, build_cache, episode_files, episode_name,
                          read_episode, transition_rows, write_episode)
 
@@ -206,6 +209,11 @@ def _episode_count(buf: Path, T: int) -> int:
                         f"({len(have)} files); remove the strays or collect into a new folder")
     return k
 
+def _bytes_needed(domain: str, n_episodes: int, T: int) -> int:
+    "Disk space of `n_episodes` episodes of T steps: the archives plus the cache (float32 fields, float64 physics)."
+    row = 4 * (obs_dim(domain) + action_dim(domain) + 2) + 8 * physics_dim(domain)
+    return 2 * n_episodes * (T + 1) * row
+
 def collect(domain: str,             # 'walker' | 'cheetah' | 'quadruped' | 'pointmass'
             algo: str,               # 'random' (uniform actions), 'sticky' (uniform actions held 1–200 steps) or 'rnd' (RND + DDPG explorer)
             steps: int,              # environment steps to collect, rounded up to whole episodes
@@ -217,14 +225,26 @@ def collect(domain: str,             # 'walker' | 'cheetah' | 'quadruped' | 'poi
             episode_len: int = EPISODE_LEN, # steps per episode; keep 1000 except in tests
            ) -> Path:
     "Collect reward-free ExORL episodes into `out_dir` (resuming after the episodes already there); returns `out_dir`."
-    if algo not in ALGOS: raise ValueError(f"unknown collector {algo!r}; choose one of {list(ALGOS)}")
-    if domain not in DOMAINS: raise ValueError(f"unknown domain {domain!r}; choose one of {list(DOMAINS)}")
-    if not 1 <= episode_len <= EPISODE_LEN: raise ValueError(f"episode_len={episode_len} must be in [1, {EPISODE_LEN}]")
-    if steps < 1: raise ValueError(f"steps={steps} must be positive")
-    cfg = cfg if cfg is not None else DataConfig()
+    if algo not in ALGOS: raise ConfigError(f"collect: argument 'algo' is {algo!r}; choose one of {list(ALGOS)}")
+    if domain not in DOMAINS: raise ConfigError(f"collect: argument 'domain' is {domain!r}; choose one of {list(DOMAINS)}")
+    if not 1 <= episode_len <= EPISODE_LEN: raise ConfigError(f"collect: argument 'episode_len' is {episode_len}; it must be in [1, {EPISODE_LEN}]")
+    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
+        raise ConfigError(f"collect: argument 'steps' is {steps!r}; it must be a positive integer")
+    cfg = check_config(cfg if cfg is not None else DataConfig(), "collect: cfg")
     task = task or TASKS[domain][0]
     n_episodes, T = max(1, math.ceil(steps / episode_len)), episode_len
-    out = Path(out_dir); buf = out / "buffer"; buf.mkdir(parents=True, exist_ok=True)
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir(): raise ConfigError(f"{out}: is a file, not a dataset folder")
+    need = _bytes_needed(domain, n_episodes, T)                        # refuse what the disk cannot hold, before writing
+    free = shutil.disk_usage(next(p for p in (out, *out.resolve().parents) if p.exists())).free
+    if need > free:
+        raise ConfigError(f"collect: argument 'steps' is {steps:,}: {n_episodes:,} episodes and their cache need about "
+                          f"{need / 2**30:,.1f} GiB, but {free / 2**30:,.1f} GiB are free under {out}")
+    buf = out / "buffer"; buf.mkdir(parents=True, exist_ok=True)
+    lock = open(out / ".lock", "w")                                   # one collector per folder (released on return)
+    try: fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError: raise ConfigError(f"{out}: another process is collecting into this folder") from None
+    clean_temp(out, ("buffer",))                                      # what a killed collection left half-written
     info = {"domain": domain, "algo": algo, "task": task, "task_id": f"{domain}_{task}", "seed": seed,
             "episode_len": T, "explorer": asdict(cfg) if algo == "rnd" else None}
     ip = out / "collection.json"
@@ -289,5 +309,5 @@ def collect(domain: str,             # 'walker' | 'cheetah' | 'quadruped' | 'poi
         if explorer is not None:
             explorer.save(out / "explorer", episodes_done=e + 1)
             bar.set_postfix({k: f"{v:.3g}" for k, v in explorer.last.items() if k in ("intrinsic", "critic_loss")})
-    bar.close()
+    bar.close(); lock.close()
     return out

@@ -6,6 +6,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 import typing
 import warnings
@@ -15,9 +16,9 @@ from pathlib import Path
 from .core import atomic_write_json, read_json
 
 # %% auto #0
-__all__ = ['TASKS', 'ALL_TASKS', 'DOMAINS', 'PAPER_DOMAIN', 'PRESETS', 'EVAL_SEED_OFFSETS', 'DataConfig', 'FBConfig',
+__all__ = ['TASKS', 'ALL_TASKS', 'DOMAINS', 'PAPER_DOMAIN', 'PRESETS', 'RULES', 'EVAL_SEED_OFFSETS', 'DataConfig', 'FBConfig',
            'PrefConfig', 'CPTSConfig', 'PGFTConfig', 'BTConfig', 'EvalConfig', 'Config', 'default_preset',
-           'ConfigError', 'config_from_dict', 'config_to_dict', 'set_field', 'get_config', 'eval_seed', 'Layout',
+           'config_from_dict', 'config_to_dict', 'check_config', 'set_field', 'get_config', 'eval_seed', 'Layout',
            'save_config', 'load_config']
 
 # %% ../nbs/01_config.ipynb #e98e6ed9
@@ -173,8 +174,7 @@ def default_preset() -> str:
     return "smoke" if (os.environ.get("IN_TEST") or os.environ.get("CI")) else "quick"
 
 # %% ../nbs/01_config.ipynb #142c189f
-class ConfigError(ValueError):
-    "A config file or override that does not match the `Config` schema."
+from .errors import ConfigError
 
 def _hints(cls): return typing.get_type_hints(cls)
 
@@ -230,9 +230,65 @@ def config_from_dict(d: dict, # nested dict, e.g. parsed JSON
             for part in name.split("."): obj = getattr(obj, part)
             set_field(cfg, name, obj, src)
         warnings.warn(f"{src}: filled {len(missing)} missing field(s) from preset {cfg.preset!r}: {', '.join(missing)}", stacklevel=2)
-    return cfg
+    return check_config(cfg, src)
 
 def config_to_dict(cfg: Config) -> dict: return dataclasses.asdict(cfg)
+
+# %% ../nbs/01_config.ipynb #aa042c8b
+def _ge(lo):     return (lambda v: v >= lo, f"≥ {lo}")
+def _gt(lo):     return (lambda v: v > lo, f"> {lo}")
+def _unit(lo_open=False, hi_open=False):   # a sub-interval of [0, 1]
+    return (lambda v: (v > 0 if lo_open else v >= 0) and (v < 1 if hi_open else v <= 1),
+            f"in {'(' if lo_open else '['}0, 1{')' if hi_open else ']'}")
+def _one_of(*xs): return (lambda v: v in xs, "one of " + ", ".join(map(repr, xs)))
+def _device():   return (lambda v: v in ("auto", "cpu", "cuda") or (v.startswith("cuda:") and v[5:].isdigit()),
+                         "'auto', 'cpu', 'cuda' or 'cuda:<index>'")
+
+RULES = {   # dotted field → (test, what it expects); every leaf of `Config` has one
+    "preset": _one_of(*PRESETS), "domain": _one_of(*DOMAINS), "seed": _ge(0), "device": _device(), "threads": _ge(0),
+    "data.algo": _one_of("random", "sticky", "rnd"), "data.episodes": _ge(1), "data.rnd_hidden": _ge(1),
+    "data.rnd_rep_dim": _ge(1), "data.rnd_lr": _unit(lo_open=True), "data.rnd_batch": _ge(1), "data.rnd_update_every": _ge(1),
+    "data.rnd_warmup": _ge(0), "data.relabel_chunk": _ge(1),
+    "fb.z_dim": _ge(1), "fb.hidden_f": _ge(2), "fb.hidden_b": _ge(1), "fb.hidden_actor": _ge(2), "fb.ensemble": _ge(1),
+    "fb.batch_size": _ge(2), "fb.lr_f": _unit(), "fb.lr_b": _unit(), "fb.lr_actor": _unit(),
+    "fb.discount": _unit(hi_open=True), "fb.target_tau": _unit(lo_open=True), "fb.ortho_coef": _ge(0),
+    "fb.train_goal_ratio": _unit(), "fb.actor_pessimism": _ge(0), "fb.actor_noise": _ge(0), "fb.actor_noise_clip": _ge(0),
+    "fb.steps": _ge(0), "fb.bf16": _one_of(False, True), "fb.eval_every": _ge(1), "fb.ckpt_every": _ge(1),
+    "prefs.protocol": _one_of("pbrl", "zeroshot"), "prefs.n_pairs": _ge(1), "prefs.segment_len": (lambda v: 1 <= v <= 1000, "in [1, 1000] (the episode length)"),
+    "prefs.pool_segments": _ge(2), "prefs.tie_eps": _ge(0), "prefs.noise": _unit(), "prefs.heldout_frac": _unit(hi_open=True),
+    "cpts.form": _one_of("cosine", "dot", "metric"), "cpts.temperature": _gt(0), "cpts.l2": _ge(0),
+    "cpts.sphere": _one_of(False, True), "cpts.tol": _gt(0), "cpts.max_iter": _ge(1),
+    "pgft.steps": _ge(0), "pgft.alpha": _ge(0), "pgft.lr_z": _unit(), "pgft.pref_batch": _ge(1),
+    "pgft.z_init": _one_of("cpts", "prior"), "pgft.loss": _one_of("simclr", "margin"), "pgft.margin": _ge(0),
+    "pgft.selection": _one_of("final", "heldout"), "pgft.eval_every": _ge(1), "pgft.ckpt_every": _ge(1),
+    "bt.members": _ge(1), "bt.hidden": _ge(1), "bt.layers": _ge(1), "bt.lr": _unit(lo_open=True), "bt.batch": _ge(1),
+    "bt.steps": _ge(0), "bt.q_coef": _ge(0), "bt.ft_steps": _ge(0),
+    "eval.episodes": _ge(1), "eval.reward_samples": _ge(1),
+}
+
+def _leaves(obj, prefix: str = ""):
+    "(dotted name, value) of every non-dataclass field under `obj`."
+    for f in dataclasses.fields(obj):
+        v = getattr(obj, f.name)
+        if dataclasses.is_dataclass(v): yield from _leaves(v, prefix + f.name + ".")
+        else: yield prefix + f.name, v
+
+def _check_range(name: str, value, src: str):
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(f"{src}: field '{name}' is {value}; expected a finite number")
+    ok, says = RULES[name]
+    if not ok(value): raise ConfigError(f"{src}: field '{name}' is {value!r}; expected {says}")
+
+def check_config(cfg,                     # a `Config`, or one of its sections (e.g. a `DataConfig`)
+                 src: str = "<config>",   # names it in the error (a file, 'preset quick', an argument)
+                ):
+    "`cfg` if every field is in its range (and every float finite), else a `ConfigError` naming the first bad field."
+    sections = {type(getattr(Config(), f.name)): f.name + "." for f in dataclasses.fields(Config)
+                if dataclasses.is_dataclass(getattr(Config(), f.name))}
+    if not isinstance(cfg, Config) and type(cfg) not in sections:
+        raise ConfigError(f"{src}: expected a Config (or one of its sections), got {type(cfg).__name__}")
+    for name, v in _leaves(cfg, "" if isinstance(cfg, Config) else sections[type(cfg)]): _check_range(name, v, src)
+    return cfg
 
 # %% ../nbs/01_config.ipynb #a0105ffe
 def set_field(cfg: Config, dotted: str, value, src: str = "<override>") -> Config:
@@ -245,7 +301,9 @@ def set_field(cfg: Config, dotted: str, value, src: str = "<override>") -> Confi
         obj = getattr(obj, p)
     if not dataclasses.is_dataclass(obj) or last not in {f.name for f in dataclasses.fields(obj)}:
         raise ConfigError(f"{src}: unknown field '{dotted}'")
-    setattr(obj, last, _check_value(value, _hints(type(obj))[last], dotted, src))
+    value = _check_value(value, _hints(type(obj))[last], dotted, src)
+    _check_range(dotted, value, src)
+    setattr(obj, last, value)
     return cfg
 
 def get_config(preset: str | None = None, # 'smoke' | 'quick' | 'paper'; None: `default_preset()`
@@ -260,7 +318,7 @@ def get_config(preset: str | None = None, # 'smoke' | 'quick' | 'paper'; None: `
     cfg = Config(preset=preset, domain=domain, seed=seed)
     for k, v in {**PAPER_DOMAIN[domain], **PRESETS[preset]}.items(): set_field(cfg, k, v, f"preset {preset}")
     for k, v in overrides.items(): set_field(cfg, k.replace("__", "."), v)
-    return cfg
+    return check_config(cfg, f"get_config({preset!r}, {domain!r})")   # also the seed argument
 
 # %% ../nbs/01_config.ipynb #ea2fd701
 EVAL_SEED_OFFSETS = {   # seed + offset, per use; the same for every method and notebook
@@ -303,5 +361,9 @@ class Layout:
 
 # %% ../nbs/01_config.ipynb #b59258e4
 def save_config(cfg: Config, path): return atomic_write_json(path, config_to_dict(cfg))
-def load_config(path, upgrade: bool = False) -> Config: return config_from_dict(read_json(path), str(path), upgrade)
+def load_config(path, upgrade: bool = False) -> Config:
+    "Read a config file strictly (see `config_from_dict`); malformed JSON is a `ConfigError` too."
+    try: d = read_json(path)
+    except ValueError as e: raise ConfigError(str(e)) from None
+    return config_from_dict(d, str(path), upgrade)
 

@@ -13,6 +13,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+from .errors import ConfigError, NonFiniteError, PreferenceError
 from .losses import FORMS, project_sphere, logistic_pref_loss, pref_logits, soft_label, _tie_weights
 
 # %% auto #0
@@ -120,22 +121,22 @@ def solve_cpts(b1: torch.Tensor,      # n × d mean embeddings B̄(σ¹)
     b1, b2 = torch.as_tensor(b1), torch.as_tensor(b2)
     if b1.ndim != 2 or b1.shape != b2.shape: raise ValueError(f"b1 and b2 must both be n × d, got {tuple(b1.shape)} and {tuple(b2.shape)}")
     y = torch.as_tensor(np.asarray(labels), dtype=torch.float64).reshape(-1)
-    if len(y) != len(b1): raise ValueError(f"{len(y)} labels for {len(b1)} pairs")
-    if not torch.isin(y, torch.tensor([1.0, -1.0, 0.0], dtype=torch.float64)).all(): raise ValueError("labels must be in {1, -1, 0}")
-    if not (torch.isfinite(b1).all() and torch.isfinite(b2).all()): raise ValueError("segment embeddings contain NaN or inf")
+    if len(y) != len(b1): raise PreferenceError(f"solve_cpts: {len(y)} labels for {len(b1)} pairs")
+    if not torch.isin(y, torch.tensor([1.0, -1.0, 0.0], dtype=torch.float64)).all(): raise PreferenceError("solve_cpts: labels must be in {1, -1, 0}")
+    if not (torch.isfinite(b1).all() and torch.isfinite(b2).all()): raise NonFiniteError("solve_cpts: segment embeddings contain NaN or inf")
     n, d = b1.shape
-    if n == 0 or d == 0: raise ValueError(f"need at least one pair and d ≥ 1, got {n} pairs of dimension {d}")
+    if n == 0 or d == 0: raise PreferenceError(f"solve_cpts: need at least one pair and d ≥ 1, got {n} pairs of dimension {d}")
     if not (math.isfinite(temperature) and temperature > 0):   # τ < 0 would flip every preference, τ = 0 divide by zero
-        raise ValueError(f"temperature must be a positive finite number, got {temperature}")
-    if not (math.isfinite(l2) and l2 >= 0): raise ValueError(f"l2 must be a finite number ≥ 0, got {l2}")
-    if not (tol > 0 and math.isfinite(tol)) or int(max_iter) < 1: raise ValueError(f"need tol > 0 and max_iter ≥ 1, got tol={tol}, max_iter={max_iter}")
-    if not (y != 0).any(): raise ValueError(f"all {n} labels are ties: they say nothing about the direction of z")
+        raise ConfigError(f"solve_cpts: argument 'temperature' must be a positive finite number, got {temperature}")
+    if not (math.isfinite(l2) and l2 >= 0): raise ConfigError(f"solve_cpts: argument 'l2' must be a finite number ≥ 0, got {l2}")
+    if not (tol > 0 and math.isfinite(tol)) or int(max_iter) < 1: raise ConfigError(f"solve_cpts: arguments need tol > 0 and max_iter ≥ 1, got tol={tol}, max_iter={max_iter}")
+    if not (y != 0).any(): raise PreferenceError(f"solve_cpts: all {n} labels are ties: they say nothing about the direction of z")
     if metric is not None and (tuple(torch.as_tensor(metric).shape) != (d, d) or not torch.isfinite(torch.as_tensor(metric)).all()):
-        raise ValueError(f"metric must be a finite {d} × {d} matrix (H_B⁻¹), got shape {tuple(torch.as_tensor(metric).shape)}")
+        raise ConfigError(f"solve_cpts: argument 'metric' must be a finite {d} × {d} matrix (H_B⁻¹), got shape {tuple(torch.as_tensor(metric).shape)}")
     sphere = sphere or form == "cosine"
     X = design(b1.double(), b2.double(), form, None if metric is None else torch.as_tensor(metric).double(), temperature)
     p, w = soft_label(y), _tie_weights(y, ties)
-    if w.sum() == 0: raise ValueError("no pairs left to fit (all ties with ties='drop'?)")
+    if w.sum() == 0: raise PreferenceError("solve_cpts: no pairs left to fit (all ties with ties='drop'?)")
     radius = math.sqrt(d)
     v0 = (X.T @ (w * (p - 0.5))) if z0 is None else torch.as_tensor(z0).double().clone()
     if v0.norm() == 0: v0 = torch.ones(d, dtype=torch.float64)

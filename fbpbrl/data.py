@@ -19,25 +19,25 @@ import torch
 from tqdm.auto import tqdm
 
 from .core import atomic_write_bytes, atomic_write_json, read_json
-from .config import DOMAINS
+from .config import ALL_TASKS, DOMAINS
 from .envs import relabel, split_task
 from .envs import obs_dim as domain_obs_dim
 
 
 # %% auto #0
-__all__ = ['FIELDS', 'DTYPES', 'EPISODE_LEN', 'EXORL_DOMAINS', 'CACHE_FORMAT', 'CACHE_VERSION', 'DataError', 'check_episode',
-           'write_episode', 'read_episode', 'episode_name', 'episode_files', 'collection_info', 'infer_domain',
-           'default_cache_dir', 'CacheWriter', 'build_cache', 'transition_rows', 'Dataset', 'check_segments',
-           'segment_rows', 'segment_returns', 'embed_segments']
+__all__ = ['FIELDS', 'DTYPES', 'EPISODE_LEN', 'REWARD_LIMIT', 'EXORL_DOMAINS', 'CACHE_FORMAT', 'CACHE_VERSION', 'SPOT_BLOCKS',
+           'SPOT_BYTES', 'check_episode', 'write_episode', 'read_episode', 'episode_name', 'episode_files',
+           'collection_info', 'infer_domain', 'spot_digest', 'default_cache_dir', 'CacheWriter', 'build_cache',
+           'transition_rows', 'Dataset', 'check_segments', 'segment_rows', 'segment_returns', 'embed_segments']
 
 # %% ../nbs/07_data.ipynb #8296efce
 FIELDS = ("observation", "action", "reward", "discount", "physics")
 DTYPES = {"observation": np.float32, "action": np.float32, "reward": np.float32, "discount": np.float32,
           "physics": np.float64}
 EPISODE_LEN = 1000   # T: environment steps per episode (ExORL and the paper)
+REWARD_LIMIT = 1e6   # |reward| above this is a corrupted file, not a task (DMC rewards lie in [0, 1])
 
-class DataError(ValueError):
-    "A dataset file or folder that is not what it should be; the message names the file and the field."
+from .errors import ConfigError, DataError
 
 def check_episode(arrays: dict,          # field name → array-like
                   src="<arrays>",        # file name used in error messages
@@ -73,6 +73,12 @@ def check_episode(arrays: dict,          # field name → array-like
     for k in FIELDS:
         bad = ~np.isfinite(out[k])
         if bad.any(): raise DataError(f"{src}: field '{k}' holds NaN or inf (first at row {int(np.argwhere(bad)[0, 0])})")
+    for k, ok, says in (("discount", lambda a: (a >= 0) & (a <= 1), "in [0, 1]"),
+                        ("reward", lambda a: np.abs(a) <= REWARD_LIMIT, f"within ±{REWARD_LIMIT:g}")):
+        bad = ~ok(out[k])
+        if bad.any():
+            row = int(np.argwhere(bad)[0, 0])
+            raise DataError(f"{src}: field '{k}' is {out[k][row, 0]:g} at row {row}; expected values {says}")
     return out
 
 def write_episode(path,                  # destination .npz
@@ -147,7 +153,17 @@ def infer_domain(episode_dir, obs_width: int, info: dict | None = None) -> str |
     return by_width[0] if len(by_width) == 1 else None
 
 # %% ../nbs/07_data.ipynb #7f8c6368
-CACHE_FORMAT, CACHE_VERSION = "fbpbrl-cache", 1
+CACHE_FORMAT, CACHE_VERSION = "fbpbrl-cache", 2   # 2: meta.json holds spot digests, checked on every open
+SPOT_BLOCKS, SPOT_BYTES = 16, 1 << 16                # blocks of each field's file hashed on open (1 MiB per field at most)
+
+def spot_digest(path) -> str:
+    "SHA-256 of the file's size and of `SPOT_BLOCKS` blocks at fixed, evenly spaced offsets: a cheap check that it is unchanged."
+    size, h = os.path.getsize(path), hashlib.sha256()
+    h.update(str(size).encode())
+    with open(path, "rb") as f:
+        for off in sorted({int(i * max(size - SPOT_BYTES, 0) / max(SPOT_BLOCKS - 1, 1)) for i in range(SPOT_BLOCKS)}):
+            f.seek(off); h.update(f.read(SPOT_BYTES))
+    return h.hexdigest()
 
 def _listing_digest(files) -> str:
     h = hashlib.sha256()
@@ -156,7 +172,7 @@ def _listing_digest(files) -> str:
     return h.hexdigest()
 
 def _fingerprint(field_digests: dict, shapes: dict) -> str:
-    h = hashlib.sha256(f"{CACHE_FORMAT}-v{CACHE_VERSION}\n".encode())
+    h = hashlib.sha256(f"{CACHE_FORMAT}-v1\n".encode())   # the data's identity: unchanged by cache-layout versions
     for k in FIELDS: h.update(f"{k}:{np.dtype(DTYPES[k]).str}:{tuple(shapes[k])}:{field_digests[k]}\n".encode())
     return h.hexdigest()
 
@@ -165,13 +181,24 @@ def default_cache_dir(episode_dir) -> Path:
     d = Path(episode_dir)
     return d.parent / "cache" if d.name == "buffer" else d / "cache"
 
+def _pid_alive(pid: str) -> bool:
+    "Is process `pid` running (on this machine)?"
+    if not pid.isdigit(): return False
+    try: os.kill(int(pid), 0)
+    except ProcessLookupError: return False
+    except PermissionError: return True
+    return True
+
 class CacheWriter:
     "Streams equal-length episodes into one temporary `.npy` per field; `finish()` renames them and writes meta.json last."
     def __init__(self, cache_dir, n_episodes: int, rows: int, widths: dict):
         self.dir, self.n, self.rows, self.widths, self.count = Path(cache_dir), n_episodes, rows, dict(widths), 0
+        self._made = not self.dir.exists()                           # abort() removes a folder it created
         self.dir.mkdir(parents=True, exist_ok=True)
         (self.dir / "meta.json").unlink(missing_ok=True)            # invalidate the old cache before touching it
         for p in self.dir.glob("reward_*"): p.unlink()
+        for p in self.dir.glob(".*.npy.*.tmp"):                       # a killed writer's files (never a live one's)
+            if not _pid_alive(p.name.split(".")[-2]): p.unlink(missing_ok=True)
         self.tmp = {k: self.dir / f".{k}.npy.{os.getpid()}.tmp" for k in FIELDS}
         self.mm = {k: np.lib.format.open_memmap(self.tmp[k], mode="w+", dtype=DTYPES[k], shape=(n_episodes * rows, widths[k]))
                    for k in FIELDS}
@@ -203,7 +230,8 @@ class CacheWriter:
         meta = {"format": CACHE_FORMAT, "version": CACHE_VERSION, "domain": meta.pop("domain", None),
                 "n_episodes": self.n, "episode_len": T, "n_transitions": self.n * T,
                 "episode_offsets": [e * self.rows for e in range(self.n)], "episode_lengths": [T] * self.n,
-                "fields": {k: {"shape": list(shapes[k]), "dtype": np.dtype(DTYPES[k]).str, "sha256": digests[k]} for k in FIELDS},
+                "fields": {k: {"shape": list(shapes[k]), "dtype": np.dtype(DTYPES[k]).str, "sha256": digests[k],
+                               "spot_sha256": spot_digest(self.dir / f"{k}.npy")} for k in FIELDS},
                 "fingerprint": _fingerprint(digests, shapes), "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"), **meta}
         atomic_write_json(self.dir / "meta.json", meta)
         return self.dir
@@ -212,6 +240,7 @@ class CacheWriter:
         "Remove the temporary files (after an error)."
         self.mm.clear()
         for p in self.tmp.values(): p.unlink(missing_ok=True)
+        if self._made and not any(self.dir.iterdir()): self.dir.rmdir()
 
 def build_cache(episode_dir,               # folder of ExORL episodes (or its parent holding buffer/)
                 cache_dir=None,            # where to write; default `default_cache_dir(episode folder)`
@@ -263,7 +292,9 @@ class Dataset:
         if not d.is_dir(): raise FileNotFoundError(f"{d}: no such cache folder")
         if not mp.is_file():
             raise DataError(f"{mp}: missing: {d} is not a dataset cache or its build did not finish; run build_cache")
-        meta = read_json(mp)
+        try: meta = read_json(mp)
+        except ValueError as e: raise DataError(f"{e}; rebuild the cache") from None
+        if not isinstance(meta, dict): raise DataError(f"{mp}: top level must be an object; rebuild the cache")
         for key in ("format", "version", "n_episodes", "episode_len", "fields", "fingerprint"):
             if key not in meta: raise DataError(f"{mp}: field '{key}' missing")
         if meta["format"] != CACHE_FORMAT or meta["version"] != CACHE_VERSION:
@@ -282,6 +313,9 @@ class Dataset:
             if (a.shape, a.dtype.str) != want or a.shape[0] != n * (T + 1) or a.dtype != DTYPES[k]:
                 raise DataError(f"{p}: field '{k}' is {a.shape} {a.dtype.str} but meta.json says {want[0]} {want[1]} "
                                 f"for {n} episodes of {T + 1} rows; rebuild the cache")
+            if spot_digest(p) != meta["fields"][k].get("spot_sha256"):
+                raise DataError(f"{p}: field '{k}' was changed after the cache was built (spot check of its size and blocks "
+                                f"against meta.json); rebuild the cache")
             arrays[k] = a
         return cls(d, meta, arrays)
 
@@ -296,8 +330,9 @@ class Dataset:
         cache_dir = Path(cache_dir) if cache_dir is not None else default_cache_dir(files[0].parent)
         mp = cache_dir / "meta.json"
         if mp.is_file():
-            src = read_json(mp).get("source", {})
-            if src.get("listing_sha256") == _listing_digest(files) and src.get("max_episodes") == max_episodes:
+            meta = read_json(mp); src = meta.get("source", {})
+            if (src.get("listing_sha256") == _listing_digest(files) and src.get("max_episodes") == max_episodes
+                    and meta.get("version") == CACHE_VERSION):            # an older cache layout is rebuilt
                 return cls.open(cache_dir)
         return cls.open(build_cache(episode_dir, cache_dir, progress, max_episodes))
 
@@ -346,12 +381,18 @@ class Dataset:
                    ) -> np.ndarray:
         "Reward of every transition for `task_id` (n_transitions,), relabelled from physics once and cached."
         domain, _ = split_task(task_id)
+        if task_id not in ALL_TASKS: raise ConfigError(f"task {task_id!r} is not one of the paper tasks ({', '.join(ALL_TASKS)})")
         if self.domain is not None and domain != self.domain:
-            raise ValueError(f"task {task_id!r} is a {domain} task but this dataset is {self.domain} ({self.path})")
+            raise ConfigError(f"task {task_id!r} is a {domain} task but the dataset {self.path} is {self.domain}")
         path, side = self.path / f"reward_{task_id}.npy", self.path / f"reward_{task_id}.json"
-        if path.is_file() and side.is_file() and read_json(side).get("fingerprint") == self.fingerprint:
-            r = np.load(path, mmap_mode="r", allow_pickle=False)
-            if r.shape == (self.n_transitions,) and r.dtype == np.float32: return r
+        if path.is_file() and side.is_file():
+            try:
+                info = read_json(side)
+                if info.get("fingerprint") == self.fingerprint and info.get("spot_sha256") == spot_digest(path):
+                    r = np.load(path, mmap_mode="r", allow_pickle=False)
+                    if r.shape == (self.n_transitions,) and r.dtype == np.float32: return r
+            except (ValueError, OSError, EOFError) as e:               # truncated or damaged: it is only a cache
+                warnings.warn(f"{path}: unreadable reward cache ({e}); relabelling", stacklevel=2)
         out = np.empty(self.n_transitions, np.float32)
         per = max(1, chunk // self.episode_len)              # episodes per relabel call
         t0 = time.perf_counter()
@@ -372,7 +413,7 @@ class Dataset:
             if diff > 1e-4: warnings.warn(msg + " (the physics replays differently than when collected)", stacklevel=2)
             elif progress: print(msg)
         buf = io.BytesIO(); np.save(buf, out)
-        atomic_write_bytes(path, buf.getvalue()); atomic_write_json(side, info)
+        atomic_write_bytes(path, buf.getvalue()); atomic_write_json(side, {**info, "spot_sha256": spot_digest(path)})
         return np.load(path, mmap_mode="r", allow_pickle=False)
 
     def relabel_info(self, task_id: str) -> dict | None:
@@ -453,7 +494,7 @@ def embed_segments(backward,          # callable obs (m × obs_dim tensor) → m
                    device="cpu",
                   ) -> torch.Tensor:  # n × d
     "Mean backward embedding B̄(σ) of each segment, computed in chunks without gradients."
-    rows = segment_rows(starts, k, episode_len)
+    rows = segment_rows(starts, k, episode_len, len(observation) // (episode_len + 1) * episode_len)   # bounds checked here
     per = max(1, chunk_states // k)
     out = []
     for i in range(0, len(rows), per):

@@ -20,9 +20,10 @@ import torch.nn as nn
 import torch.nn.functional as F
 
 from .core import atomic_write_json, pick_device, read_json, rng, seed_everything, set_threads, torch_generator
-from .config import Config, ConfigError, FBConfig, get_config
-# CheckpointError, CsvLog, NonFiniteLoss, latest_checkpoint, with_last_good live in fbpbrl.runs; importable from here too
-from .runs import (STATE_FORMAT, CheckpointError, CsvLog, NonFiniteLoss, Run, latest_checkpoint, load_optim_state, load_optims_state, np_rng_from_state,
+from .config import Config, FBConfig, get_config
+from .errors import CheckpointError, ConfigError, DataError, NonFiniteLoss
+# CsvLog, latest_checkpoint, with_last_good live in fbpbrl.runs; importable from here too
+from .runs import (STATE_FORMAT, CsvLog, Run, latest_checkpoint, load_optim_state, load_optims_state, manifest_digest, np_rng_from_state,
                          np_rng_state, optim_state, optims_state, prefixed, read_state, require, set_torch_gen_state, sha256 as _sha256, unprefixed,
                          with_last_good, write_state)
 from .losses import hb_estimate, project_sphere
@@ -517,7 +518,7 @@ def pretrain(dataset,                     # has obs_dim, action_dim and sample_t
     set_threads(cfg.threads); seed_everything(cfg.seed)
     fingerprint = getattr(dataset, "fingerprint", None)
     if getattr(dataset, "domain", None) not in (None, cfg.domain):
-        raise ValueError(f"{getattr(dataset, 'path', 'dataset')}: dataset is for domain {dataset.domain!r}, not {cfg.domain!r}")
+        raise DataError(f"{getattr(dataset, 'path', 'dataset')}: field 'domain' is {dataset.domain!r}, but the config is for {cfg.domain!r}")
     extra = {"dataset_fingerprint": fingerprint}
     def save(path, step): return save_checkpoint(path, agent, step, cfg, data_rng, extra)
     run = Run(out_dir, cfg, save, resume)
@@ -526,9 +527,10 @@ def pretrain(dataset,                     # has obs_dim, action_dim and sample_t
         ck = load_checkpoint(last, cfg, device=str(pick_device(cfg.device)))
         saved_fp = ck.extra.get("dataset_fingerprint")
         if saved_fp and fingerprint and saved_fp != fingerprint:
-            raise ValueError(f"{last}: trained on dataset {saved_fp[:12]}…, resuming with a different dataset {fingerprint[:12]}…")
+            raise CheckpointError(f"{last}: trained on dataset {saved_fp[:12]}…, resuming with a different dataset {fingerprint[:12]}…")
         agent, data_rng, start = ck.agent, ck.data_rng, ck.step
         if data_rng is None: raise CheckpointError(f"{last}: no sampler state saved; cannot resume exactly")
+        if start > total: raise ConfigError(f"{last}: the run is at step {start}, past the {total} steps asked for; ask for ≥ {start}")
     else:
         model = FBModel(dataset.obs_dim, dataset.action_dim, cfg.fb, seed=cfg.seed).to(pick_device(cfg.device))
         agent, data_rng, start = FBAgent(model, cfg.fb, seed=cfg.seed), rng(cfg.seed, "fb-batches"), 0
@@ -539,7 +541,7 @@ def pretrain(dataset,                     # has obs_dim, action_dim and sample_t
         run.eval_log.write({"step": step, **row})
         return row
 
-    if eval_fn is not None and start == 0 and cfg.fb.eval_every > 0: evaluate(0)
+    if eval_fn is not None and start == 0: evaluate(0)
     window, t0, t_win = {}, time.perf_counter(), time.perf_counter()
     step = start
     with run.loop(start, total, f"FB pretrain {cfg.domain}", progress) as bar:
@@ -555,8 +557,11 @@ def pretrain(dataset,                     # has obs_dim, action_dim and sample_t
                        **{k: v / n for k, v in window.items()}, **{k: v for k, v in metrics.items() if k.startswith("hb_")}}
                 run.train_log.write(row); window, t_win = {}, time.perf_counter()
                 bar.set_postfix(fb=f"{row['fb_loss']:.3g}", orth=f"{row['orth_loss']:.3g}", q=f"{row['q']:.3g}")
-            if step % cfg.fb.ckpt_every == 0 or step == total: run.checkpoint(step)
-            if eval_fn is not None and cfg.fb.eval_every > 0 and (step % cfg.fb.eval_every == 0 or step == total): evaluate(step)
+            do_eval = eval_fn is not None and (step % cfg.fb.eval_every == 0 or step == total)
+            do_ckpt = step % cfg.fb.ckpt_every == 0 or step == total
+            if do_eval or do_ckpt: run.check_finite(step, {"model": agent.model})   # before anything reads or saves them
+            if do_eval: evaluate(step)            # first: a kill during the evaluation resumes before it, so no row is lost
+            if do_ckpt: run.checkpoint(step)
             bar.update(1)
     run.finish(step)                                                          # zero steps asked: still leave a checkpoint
     return agent

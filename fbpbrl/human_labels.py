@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .prefs import PreferenceFileError, PreferenceSet
+from .prefs import PreferenceError, PreferenceSet
 
 # %% auto #0
 __all__ = ['NumpyOnlyUnpickler', 'read_pickle', 'load_pt_labels', 'load_lire_labels']
@@ -47,16 +47,16 @@ def read_pickle(path,              # a pickle file
     with open(path, "rb") as f:
         try: return pickle.load(f) if trust else NumpyOnlyUnpickler(f).load()
         except (pickle.UnpicklingError, EOFError, ValueError, TypeError, AttributeError, ImportError, IndexError, KeyError) as e:
-            raise PreferenceFileError(f"{path}: {e}") from None
+            raise PreferenceError(f"{path}: {e}") from None
 
 # %% ../nbs/09a_human_labels.ipynb #22f7e954
 def _human_index(v, name, src, k, n_transitions):
     a = np.asarray(v)
-    if a.dtype.kind not in "iu": raise PreferenceFileError(f"{src}: field '{name}' must be integer segment starts, got dtype {a.dtype}")
-    if a.ndim != 1: raise PreferenceFileError(f"{src}: field '{name}' must be 1-d, got shape {a.shape}")
-    if a.size and a.min() < 0: raise PreferenceFileError(f"{src}: field '{name}' has a negative index {a.min()}")
+    if a.dtype.kind not in "iu": raise PreferenceError(f"{src}: field '{name}' must be integer segment starts, got dtype {a.dtype}")
+    if a.ndim != 1: raise PreferenceError(f"{src}: field '{name}' must be 1-d, got shape {a.shape}")
+    if a.size and a.min() < 0: raise PreferenceError(f"{src}: field '{name}' has a negative index {a.min()}")
     if n_transitions is not None and a.size and a.max() + k > n_transitions:
-        raise PreferenceFileError(f"{src}: field '{name}': segment start {a.max()} with k={k} is beyond the dataset's {n_transitions} transitions")
+        raise PreferenceError(f"{src}: field '{name}': segment start {a.max()} with k={k} is beyond the dataset's {n_transitions} transitions")
     return a.astype(np.int64)
 
 def load_pt_labels(path,                  # Preference Transformer human-label pickle (Adroit pen)
@@ -69,17 +69,17 @@ def load_pt_labels(path,                  # Preference Transformer human-label p
     src = str(path)
     obj = read_pickle(path, trust)
     if not isinstance(obj, collections.abc.Mapping):
-        raise PreferenceFileError(f"{src}: expected a dict with 'indices', 'indices_2', 'label_human'; got {type(obj).__name__}")
+        raise PreferenceError(f"{src}: expected a dict with 'indices', 'indices_2', 'label_human'; got {type(obj).__name__}")
     for key in ("indices", "indices_2", "label_human"):
-        if key not in obj: raise PreferenceFileError(f"{src}: missing field '{key}'")
+        if key not in obj: raise PreferenceError(f"{src}: missing field '{key}'")
     i1 = _human_index(obj["indices"], "indices", src, k, n_transitions)
     i2 = _human_index(obj["indices_2"], "indices_2", src, k, n_transitions)
     lab = np.asarray(obj["label_human"])
-    if lab.dtype.kind not in "iuf" or lab.ndim != 1: raise PreferenceFileError(f"{src}: field 'label_human' must be a 1-d numeric array, got {lab.dtype} {lab.shape}")
+    if lab.dtype.kind not in "iuf" or lab.ndim != 1: raise PreferenceError(f"{src}: field 'label_human' must be a 1-d numeric array, got {lab.dtype} {lab.shape}")
     bad = np.flatnonzero(~np.isin(lab, (0, 1, -1)))
-    if bad.size: raise PreferenceFileError(f"{src}: field 'label_human' must hold 0 (first), 1 (second) or -1 (equal); entry {bad[0]} is {lab[bad[0]]}")
+    if bad.size: raise PreferenceError(f"{src}: field 'label_human' must hold 0 (first), 1 (second) or -1 (equal); entry {bad[0]} is {lab[bad[0]]}")
     if not len(i1) == len(i2) == len(lab):
-        raise PreferenceFileError(f"{src}: fields 'indices', 'indices_2', 'label_human' have lengths {len(i1)}, {len(i2)}, {len(lab)}")
+        raise PreferenceError(f"{src}: fields 'indices', 'indices_2', 'label_human' have lengths {len(i1)}, {len(i2)}, {len(lab)}")
     labels = np.select([lab == 0, lab == 1], [1.0, -1.0], 0.0)
     return PreferenceSet(starts1=i1, starts2=i2, labels=labels, k=k, task=task, protocol="human_pt", source=src)
 
@@ -92,24 +92,24 @@ def load_lire_labels(path,                # LiRE human-label text file (MetaWorl
     path = Path(path)
     if not path.is_file(): raise FileNotFoundError(f"{path}: no such file")
     try: text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as e: raise PreferenceFileError(f"{path}: not a text file ({e})") from None
+    except UnicodeDecodeError as e: raise PreferenceError(f"{path}: not a text file ({e})") from None
     rows = []
     for lineno, line in enumerate(text.splitlines(), 1):
         parts = line.split()
         if not parts: continue                                     # blank lines are allowed
-        if len(parts) != 3: raise PreferenceFileError(f"{path}:{lineno}: expected 'idx1 idx2 label', got {line!r}")
+        if len(parts) != 3: raise PreferenceError(f"{path}:{lineno}: expected 'idx1 idx2 label', got {line!r}")
         vals = []
         for name, p in zip(("idx1", "idx2", "label"), parts):
-            if not re.fullmatch(r"-?[0-9]+", p): raise PreferenceFileError(f"{path}:{lineno}: field '{name}' is not an integer: {p!r}")
+            if not re.fullmatch(r"-?[0-9]+", p): raise PreferenceError(f"{path}:{lineno}: field '{name}' is not an integer: {p!r}")
             vals.append(int(p))
         for name, v in zip(("idx1", "idx2"), vals):
-            if v < 0: raise PreferenceFileError(f"{path}:{lineno}: field '{name}' is negative: {v}")
+            if v < 0: raise PreferenceError(f"{path}:{lineno}: field '{name}' is negative: {v}")
             if n_transitions is not None and v + k > n_transitions:
-                raise PreferenceFileError(f"{path}:{lineno}: field '{name}': segment start {v} with k={k} is beyond the dataset's {n_transitions} transitions")
+                raise PreferenceError(f"{path}:{lineno}: field '{name}': segment start {v} with k={k} is beyond the dataset's {n_transitions} transitions")
         if vals[2] not in (1, 2, 3):
-            raise PreferenceFileError(f"{path}:{lineno}: field 'label' must be 1 (first), 2 (equal) or 3 (second), got {vals[2]}")
+            raise PreferenceError(f"{path}:{lineno}: field 'label' must be 1 (first), 2 (equal) or 3 (second), got {vals[2]}")
         rows.append(vals)
-    if not rows: raise PreferenceFileError(f"{path}: no labels in the file")
+    if not rows: raise PreferenceError(f"{path}: no labels in the file")
     a = np.array(rows, dtype=np.int64)                             # n × 3
     labels = np.select([a[:, 2] == 1, a[:, 2] == 3], [1.0, -1.0], 0.0)
     return PreferenceSet(starts1=a[:, 0], starts2=a[:, 1], labels=labels, k=k, task=task, protocol="human_lire", source=str(path))

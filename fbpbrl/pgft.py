@@ -14,11 +14,12 @@ import torch
 import torch.nn.functional as F
 
 from .core import atomic_write_json, read_json, rng, seed_everything, set_threads
-from .config import Config
-from .runs import NonFiniteLoss, Run, load_optim_state, optim_state, require
+from .config import Config, check_config
+from .errors import ConfigError, NonFiniteLoss, NonFiniteState, PreferenceError
+from .runs import Run, load_optim_state, optim_state, require
 from .fb import FBAgent, autocast, load_checkpoint, noisy_action, save_checkpoint
 from .losses import hb_estimate, margin_loss, pref_logits, pref_loss, project_sphere
-from .data import segment_rows
+from .data import check_segments, segment_rows
 
 # %% auto #0
 __all__ = ['VARIANTS', 'PrefBatcher', 'pref_term', 'pref_accuracy', 'ranking_form', 'hb_eigs', 'realizability_mse', 'curve_eval',
@@ -31,6 +32,10 @@ class PrefBatcher:
     "Preference pairs as row arrays, embedded on demand through a (trainable) backward network."
     def __init__(self, dataset, prefs):
         self.obs, self.k = dataset.observation, prefs.k
+        T = dataset.episode_len; N = getattr(dataset, "n_transitions", len(dataset.observation) // (T + 1) * T)
+        for name in ("starts1", "starts2"):       # a set loaded without its dataset: check the bounds here, not deep in numpy
+            check_segments(getattr(prefs, name), prefs.k, T, N,
+                           f"{getattr(prefs, 'source', None) or 'preferences'}: field '{name}'", PreferenceError)
         self.rows1 = segment_rows(prefs.starts1, prefs.k, dataset.episode_len)   # n × k
         self.rows2 = segment_rows(prefs.starts2, prefs.k, dataset.episode_len)
         self.labels = torch.as_tensor(np.asarray(prefs.labels), dtype=torch.float32)
@@ -116,10 +121,10 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
     "Preference-guided fine-tuning (Ours-FT) and its variants; returns the run summary."
     pg, device = cfg.pgft, agent.device
     variant = variant or pg.loss
-    if variant not in VARIANTS: raise ValueError(f"unknown variant {variant!r}; choose one of {VARIANTS}")
-    if variant == "bt" and reward_model is None: raise ValueError("variant 'bt' (FB-BT-FT) needs reward_model")
-    if pg.selection not in ("final", "heldout"): raise ValueError(f"pgft.selection must be 'final' or 'heldout', got {pg.selection!r}")
-    if pg.selection == "heldout" and heldout is None: raise ValueError("selection='heldout' needs held-out preference pairs")
+    if variant not in VARIANTS: raise ConfigError(f"finetune: argument 'variant' is {variant!r}; choose one of {VARIANTS}")
+    if variant == "bt" and reward_model is None: raise ConfigError("finetune: variant 'bt' (FB-BT-FT) needs reward_model")
+    check_config(cfg, f"{Path(out_dir) / 'config.json'}")
+    if pg.selection == "heldout" and heldout is None: raise ConfigError("finetune: field 'pgft.selection' is 'heldout', which needs held-out preference pairs")
     out_dir = Path(out_dir); total = int(steps if steps is not None else cfg.bt.ft_steps if variant == "bt" else pg.steps)
     set_threads(cfg.threads); seed_everything(cfg.seed)
     train, held = PrefBatcher(dataset, prefs), (PrefBatcher(dataset, heldout) if heldout is not None else None)
@@ -138,6 +143,7 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
                 "dataset_fingerprint": getattr(dataset, "fingerprint", None)}
 
     def save(path, step):                                                     # the agent, plus z*'s Adam state as tensors
+        if not torch.isfinite(z_star).all(): raise NonFiniteState(f"{path}: z* holds NaN or inf; refusing to write this state", "z_star")
         z_opt_t, z_opt_json = optim_state(z_opt)
         return save_checkpoint(path, agent, step, cfg, data_rng, extra(z_opt_json), tensors={"z_opt": z_opt_t})
 
@@ -151,6 +157,7 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
         with torch.no_grad(): z_star.copy_(torch.tensor(ck.extra["z_star"], dtype=torch.float32, device=device))
         load_optim_state(z_opt, require(ck.tensors, "z_opt", ck.path / "state.json"), ck.extra["z_opt"], ck.path / "z_opt.safetensors")
         data_rng, start, best = ck.data_rng, ck.step, ck.extra.get("best")
+        if start > total: raise ConfigError(f"{run.resume_from}: the run is at step {start}, past the {total} steps asked for; ask for ≥ {start}")
     run.open(start)
 
     def refresh_z_bt():                                                       # FB-BT-FT: z from the BT reward under the current B
@@ -175,7 +182,7 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
         return row
 
     if variant == "bt": refresh_z_bt()
-    if start == 0 and pg.eval_every > 0: evaluate(0)
+    if start == 0: evaluate(0)
     window, t0, step = {}, time.perf_counter(), start
     with run.loop(start, total, f"PG-FT[{variant}]", progress) as bar:
         for step in range(start + 1, total + 1):
@@ -214,15 +221,17 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
             agent.step += 1
             for k, v in m.items(): window[k] = window.get(k, 0.0) + float(v)
             if step % 100 == 0 or step == total:
-                nlog = step - (step - 1) // 100 * 100
+                nlog = step - max(start, (step - 1) // 100 * 100)                # steps in this window (fewer right after a resume)
                 run.train_log.write({"step": step, "wall_s": round(time.perf_counter() - t0, 3), **{k: v / nlog for k, v in window.items()}})
                 bar.set_postfix({k: f"{v / nlog:.3g}" for k, v in window.items() if k in ("fb_loss", "pref_loss", "q_loss")}); window = {}
             if variant == "bt" and pg.eval_every > 0 and step % pg.eval_every == 0: refresh_z_bt()
-            if pg.eval_every > 0 and (step % pg.eval_every == 0 or step == total): evaluate(step)
-            if step % pg.ckpt_every == 0 or step == total: run.checkpoint(step)
+            do_eval, do_ckpt = step % pg.eval_every == 0 or step == total, step % pg.ckpt_every == 0 or step == total
+            if do_eval or do_ckpt: run.check_finite(step, {"model": agent.model, "z*": z_star})
+            if do_eval: evaluate(step)            # before the checkpoint: a kill during it resumes before it, no row lost
+            if do_ckpt: run.checkpoint(step)
             bar.update(1)
-    run.finish(step)
     run.checkpoint(step, "final")
+    run.finish(step)
     chosen = {"rule": pg.selection, "step": step if pg.selection == "final" else (best or {}).get("step", step),
               "dir": "final" if pg.selection == "final" or best is None else "selected"}
     summary = {"variant": variant, "steps": step, "selection": chosen, "best_heldout": best,

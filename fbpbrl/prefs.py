@@ -16,17 +16,17 @@ from pathlib import Path
 import numpy as np
 
 from .core import atomic_write_bytes, rng
-from .config import DOMAINS, PrefConfig
+from .config import DOMAINS, PrefConfig, check_config
+from .errors import ConfigError, DataError
 from .data import check_segments, segment_returns
 
 
 # %% auto #0
-__all__ = ['PROTOCOLS', 'FORMAT', 'PreferenceFileError', 'PreferenceSet', 'domain_of', 'teacher_labels', 'corrupt_labels',
-           'scripted_preferences', 'label_stats', 'open_dataset', 'make_preferences']
+__all__ = ['PROTOCOLS', 'FORMAT', 'PreferenceSet', 'domain_of', 'teacher_labels', 'corrupt_labels', 'scripted_preferences',
+           'label_stats', 'open_dataset', 'make_preferences']
 
 # %% ../nbs/09_prefs.ipynb #4847b6b1
-class PreferenceFileError(ValueError):
-    "A preference file (or set) that is malformed or does not match its dataset."
+from .errors import PreferenceError
 
 
 # %% ../nbs/09_prefs.ipynb #bdaec919
@@ -37,63 +37,63 @@ _PER_PAIR = ("starts1", "starts2", "labels", "returns1", "returns2", "clean_labe
 
 def _label_array(v, name, src):
     a = np.asarray(v)
-    if a.dtype.kind not in "iuf": raise PreferenceFileError(f"{src}: field '{name}' must be numeric, got dtype {a.dtype}")
-    if a.ndim != 1: raise PreferenceFileError(f"{src}: field '{name}' must be 1-d, got shape {a.shape}")
+    if a.dtype.kind not in "iuf": raise PreferenceError(f"{src}: field '{name}' must be numeric, got dtype {a.dtype}")
+    if a.ndim != 1: raise PreferenceError(f"{src}: field '{name}' must be 1-d, got shape {a.shape}")
     bad = np.flatnonzero(~np.isin(a, (1, -1, 0)))
-    if bad.size: raise PreferenceFileError(f"{src}: field '{name}' must hold only 1, -1 or 0; entry {bad[0]} is {a[bad[0]]}")
+    if bad.size: raise PreferenceError(f"{src}: field '{name}' must hold only 1, -1 or 0; entry {bad[0]} is {a[bad[0]]}")
     return a.astype(np.float32)
 
 def _index_array(v, name, src):
     a = np.asarray(v)
-    if a.dtype.kind not in "iu": raise PreferenceFileError(f"{src}: field '{name}' must be integer, got dtype {a.dtype}")
-    if a.ndim != 1: raise PreferenceFileError(f"{src}: field '{name}' must be 1-d, got shape {a.shape}")
-    if a.size and a.min() < 0: raise PreferenceFileError(f"{src}: field '{name}' has a negative index {a.min()}")
+    if a.dtype.kind not in "iu": raise PreferenceError(f"{src}: field '{name}' must be integer, got dtype {a.dtype}")
+    if a.ndim != 1: raise PreferenceError(f"{src}: field '{name}' must be 1-d, got shape {a.shape}")
+    if a.size and a.min() < 0: raise PreferenceError(f"{src}: field '{name}' has a negative index {a.min()}")
     return a.astype(np.int64)
 
 def _validated(kw: dict, src: str) -> dict:
-    "Check and canonicalise the fields of a PreferenceSet (raises PreferenceFileError naming `src` and the field)."
+    "Check and canonicalise the fields of a PreferenceSet (raises PreferenceError naming `src` and the field)."
     kw = dict(kw)
     kw["starts1"], kw["starts2"] = _index_array(kw["starts1"], "starts1", src), _index_array(kw["starts2"], "starts2", src)
     kw["labels"] = _label_array(kw["labels"], "labels", src)
     n = len(kw["starts1"])
     if not (isinstance(kw["k"], (int, np.integer)) and not isinstance(kw["k"], bool) and kw["k"] >= 1):
-        raise PreferenceFileError(f"{src}: field 'k' must be a positive integer, got {kw['k']!r}")
+        raise PreferenceError(f"{src}: field 'k' must be a positive integer, got {kw['k']!r}")
     kw["k"] = int(kw["k"])
-    if kw["protocol"] not in PROTOCOLS: raise PreferenceFileError(f"{src}: field 'protocol' must be one of {PROTOCOLS}, got {kw['protocol']!r}")
+    if kw["protocol"] not in PROTOCOLS: raise PreferenceError(f"{src}: field 'protocol' must be one of {PROTOCOLS}, got {kw['protocol']!r}")
     for name in ("task", "dataset_fingerprint", "source"):
         if kw.get(name) is not None and not isinstance(kw[name], str):
-            raise PreferenceFileError(f"{src}: field '{name}' must be a string or None, got {type(kw[name]).__name__}")
+            raise PreferenceError(f"{src}: field '{name}' must be a string or None, got {type(kw[name]).__name__}")
     for name, lo, hi in (("tie_eps", 0.0, math.inf), ("noise", 0.0, 1.0)):
         v = kw[name]
         if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or not (lo <= float(v) <= hi):
-            raise PreferenceFileError(f"{src}: field '{name}' must be a number in [{lo}, {hi}], got {v!r}")
+            raise PreferenceError(f"{src}: field '{name}' must be a number in [{lo}, {hi}], got {v!r}")
         kw[name] = float(v)
     if isinstance(kw["seed"], bool) or not isinstance(kw["seed"], (int, np.integer)):
-        raise PreferenceFileError(f"{src}: field 'seed' must be an integer, got {kw['seed']!r}")
+        raise PreferenceError(f"{src}: field 'seed' must be an integer, got {kw['seed']!r}")
     kw["seed"] = int(kw["seed"])
     if isinstance(kw["r_bar"], bool) or not isinstance(kw["r_bar"], (int, float, np.integer, np.floating)):
-        raise PreferenceFileError(f"{src}: field 'r_bar' must be a number, got {kw['r_bar']!r}")
+        raise PreferenceError(f"{src}: field 'r_bar' must be a number, got {kw['r_bar']!r}")
     kw["r_bar"] = float(kw["r_bar"])
     for name in ("returns1", "returns2"):
         if kw.get(name) is None: continue
         a = np.asarray(kw[name])
-        if a.dtype.kind != "f" or a.ndim != 1: raise PreferenceFileError(f"{src}: field '{name}' must be a 1-d float array, got {a.dtype} {a.shape}")
-        if not np.isfinite(a).all(): raise PreferenceFileError(f"{src}: field '{name}' has non-finite values")
+        if a.dtype.kind != "f" or a.ndim != 1: raise PreferenceError(f"{src}: field '{name}' must be a 1-d float array, got {a.dtype} {a.shape}")
+        if not np.isfinite(a).all(): raise PreferenceError(f"{src}: field '{name}' has non-finite values")
         kw[name] = a.astype(np.float64)
     if (kw.get("returns1") is None) != (kw.get("returns2") is None):
-        raise PreferenceFileError(f"{src}: fields 'returns1' and 'returns2' must be given together")
+        raise PreferenceError(f"{src}: fields 'returns1' and 'returns2' must be given together")
     if kw.get("clean_labels") is not None: kw["clean_labels"] = _label_array(kw["clean_labels"], "clean_labels", src)
     if kw.get("flipped") is not None:
         a = np.asarray(kw["flipped"])
-        if a.dtype != np.bool_ or a.ndim != 1: raise PreferenceFileError(f"{src}: field 'flipped' must be a 1-d bool array, got {a.dtype} {a.shape}")
+        if a.dtype != np.bool_ or a.ndim != 1: raise PreferenceError(f"{src}: field 'flipped' must be a 1-d bool array, got {a.dtype} {a.shape}")
         kw["flipped"] = a
     if kw.get("pool_starts") is not None: kw["pool_starts"] = _index_array(kw["pool_starts"], "pool_starts", src)
     for name in _PER_PAIR:
         if kw.get(name) is not None and len(kw[name]) != n:
-            raise PreferenceFileError(f"{src}: field '{name}' has {len(kw[name])} entries but starts1 has {n}")
+            raise PreferenceError(f"{src}: field '{name}' has {len(kw[name])} entries but starts1 has {n}")
     if kw.get("flipped") is not None and kw.get("clean_labels") is not None:
         if not np.array_equal(kw["flipped"], kw["labels"] != kw["clean_labels"]):
-            raise PreferenceFileError(f"{src}: field 'flipped' disagrees with labels != clean_labels")
+            raise PreferenceError(f"{src}: field 'flipped' disagrees with labels != clean_labels")
     return kw
 
 # %% ../nbs/09_prefs.ipynb #85257dd2
@@ -140,7 +140,7 @@ class PreferenceSet:
               seed: int = 0,             # seed of the random partition
              ) -> tuple["PreferenceSet", "PreferenceSet"]:
         "Random partition into (train, held-out); each keeps the original order of its pairs."
-        if not 0 <= heldout_frac < 1: raise ValueError(f"heldout_frac must be in [0, 1), got {heldout_frac}")
+        if not 0 <= heldout_frac < 1: raise ConfigError(f"split: argument 'heldout_frac' must be in [0, 1), got {heldout_frac}")
         n = len(self); n_held = int(round(heldout_frac * n))
         if heldout_frac > 0 and n >= 2: n_held = min(max(n_held, 1), n - 1)
         held = np.zeros(n, bool); held[rng(seed, "prefs", "split").permutation(n)[:n_held]] = True
@@ -149,16 +149,16 @@ class PreferenceSet:
     def check_dataset(self, dataset, src: str = "PreferenceSet"):
         "Refuse a dataset with another fingerprint, and check every segment lies inside one of its episodes."
         if self.dataset_fingerprint is None:
-            raise PreferenceFileError(f"{src}: these labels index an external dataset (no fingerprint, source "
+            raise PreferenceError(f"{src}: these labels index an external dataset (no fingerprint, source "
                                       f"{self.source!r}); they cannot be checked against dataset {dataset.fingerprint!r}")
         if self.dataset_fingerprint != dataset.fingerprint:
-            raise PreferenceFileError(
+            raise PreferenceError(
                 f"{src}: made for the dataset with fingerprint {self.dataset_fingerprint!r}, but the dataset given "
                 f"{'(' + str(getattr(dataset, 'path', '')) + ') ' if getattr(dataset, 'path', None) else ''}has fingerprint "
                 f"{dataset.fingerprint!r}; regenerate the preferences for this dataset")
         for name in ("starts1", "starts2", "pool_starts"):
             if getattr(self, name) is not None:
-                check_segments(getattr(self, name), self.k, dataset.episode_len, dataset.n_transitions, f"{src}: field '{name}'", PreferenceFileError)
+                check_segments(getattr(self, name), self.k, dataset.episode_len, dataset.n_transitions, f"{src}: field '{name}'", PreferenceError)
         return self
 
     def save(self, path) -> Path:
@@ -174,43 +174,48 @@ class PreferenceSet:
     def load(cls, path,          # .npz written by `save`
              dataset=None,       # if given: refuse another fingerprint, and check every segment fits its episodes
             ) -> "PreferenceSet":
-        "Read and validate a preference file; every problem raises one PreferenceFileError naming the file and field."
+        "Read and validate a preference file; every problem raises one PreferenceError naming the file and field."
         path = Path(path); src = str(path)
         if not path.is_file(): raise FileNotFoundError(f"{src}: no such file")
         try: z = np.load(path, allow_pickle=False)
         except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
-            raise PreferenceFileError(f"{src}: not a readable .npz file ({e})") from None
-        if not isinstance(z, np.lib.npyio.NpzFile): raise PreferenceFileError(f"{src}: not an .npz archive (a single array?)")
+            raise PreferenceError(f"{src}: not a readable .npz file ({e})") from None
+        if not isinstance(z, np.lib.npyio.NpzFile): raise PreferenceError(f"{src}: not an .npz archive (a single array?)")
         raw = {}
         with z:
             for name in z.files:
                 try: raw[name] = z[name]
                 except (ValueError, OSError, EOFError, zipfile.BadZipFile) as e:
-                    raise PreferenceFileError(f"{src}: field '{name}' cannot be read without unpickling ({e})") from None
-        if "format" not in raw: raise PreferenceFileError(f"{src}: missing field 'format' (not an fbpbrl preference file?)")
+                    raise PreferenceError(f"{src}: field '{name}' cannot be read without unpickling ({e})") from None
+        if "format" not in raw: raise PreferenceError(f"{src}: missing field 'format' (not an fbpbrl preference file?)")
         if raw["format"].shape != () or str(raw["format"]) != FORMAT:
-            raise PreferenceFileError(f"{src}: field 'format' is {raw['format']!r}, expected {FORMAT!r}")
+            raise PreferenceError(f"{src}: field 'format' is {raw['format']!r}, expected {FORMAT!r}")
         names = {f.name: f for f in dataclasses.fields(cls)}
         unknown = sorted(set(raw) - set(names) - {"format"})
-        if unknown: raise PreferenceFileError(f"{src}: unknown field '{unknown[0]}'")
+        if unknown: raise PreferenceError(f"{src}: unknown field '{unknown[0]}'")
         for name in ("starts1", "starts2", "labels", "k", "protocol"):
-            if name not in raw: raise PreferenceFileError(f"{src}: missing field '{name}'")
+            if name not in raw: raise PreferenceError(f"{src}: missing field '{name}'")
         kw = {}
         for name, a in raw.items():
             if name == "format": continue
             if name in _ARRAYS: kw[name] = a; continue
-            if a.shape != (): raise PreferenceFileError(f"{src}: field '{name}' must be a scalar, got shape {a.shape}")
+            if a.shape != (): raise PreferenceError(f"{src}: field '{name}' must be a scalar, got shape {a.shape}")
             if name in ("task", "protocol", "dataset_fingerprint", "source"):
-                if a.dtype.kind != "U": raise PreferenceFileError(f"{src}: field '{name}' must be a string, got dtype {a.dtype}")
+                if a.dtype.kind != "U": raise PreferenceError(f"{src}: field '{name}' must be a string, got dtype {a.dtype}")
                 kw[name] = str(a)
             elif name in ("k", "seed"):
-                if a.dtype.kind not in "iu": raise PreferenceFileError(f"{src}: field '{name}' must be an integer, got dtype {a.dtype}")
+                if a.dtype.kind not in "iu": raise PreferenceError(f"{src}: field '{name}' must be an integer, got dtype {a.dtype}")
                 kw[name] = int(a)
             else:
-                if a.dtype.kind not in "iuf": raise PreferenceFileError(f"{src}: field '{name}' must be a number, got dtype {a.dtype}")
+                if a.dtype.kind not in "iuf": raise PreferenceError(f"{src}: field '{name}' must be a number, got dtype {a.dtype}")
                 kw[name] = float(a)
         defaults = {n: f.default for n, f in names.items() if f.default is not dataclasses.MISSING}
-        prefs = cls(**_validated({**defaults, **kw}, src))
+        kw = _validated({**defaults, **kw}, src)
+        lab = kw["labels"]
+        if kw.get("returns1") is None and (lab == 1).any() and (lab == 0).any() and not (lab == -1).any():
+            raise PreferenceError(f"{src}: field 'labels' holds only 1 and 0: that reads as the {{0, 1}} convention (0: second "
+                                  f"preferred), but here 0 means a tie and −1 the second; convert with labels = 2·y − 1")
+        prefs = cls(**kw)
         if dataset is not None: prefs.check_dataset(dataset, src)
         return prefs
 
@@ -219,7 +224,7 @@ def domain_of(task_id: str) -> str:
     "The domain of a task id such as 'walker_walk' or 'pointmass_reach_top_left'."
     domain = task_id.split("_", 1)[0]
     if domain not in DOMAINS or "_" not in task_id:
-        raise ValueError(f"task id {task_id!r} is not '<domain>_<task>' with a domain in {list(DOMAINS)}")
+        raise ConfigError(f"task id {task_id!r} is not '<domain>_<task>' with a domain in {list(DOMAINS)}")
     return domain
 
 def teacher_labels(returns1: np.ndarray, # n, true returns of the first segments
@@ -240,7 +245,7 @@ def corrupt_labels(labels: np.ndarray,  # n, clean labels in {1, -1, 0}
                    gen: np.random.Generator,
                   ) -> tuple[np.ndarray, np.ndarray]:
     "Apply the noise model; returns (noisy labels, mask of the labels it changed)."
-    if not 0 <= noise <= 1: raise ValueError(f"noise must be in [0, 1], got {noise}")
+    if not 0 <= noise <= 1: raise ConfigError(f"argument 'noise' must be in [0, 1], got {noise}")
     u, coin = gen.random(len(labels)), gen.random(len(labels)) < 0.5
     hit, strict = u < noise, labels != 0
     out = labels.copy()
@@ -259,29 +264,31 @@ def scripted_preferences(dataset,                 # has n_transitions, n_episode
                          seed: int = 0,           # controls segments, coin tosses and noise
                         ) -> PreferenceSet:
     "Label random segment pairs of `dataset` with the scripted teacher of the paper."
+    check_config(cfg, "scripted_preferences: cfg")
     domain_of(task_id)                                                   # a known domain, or a clear error
     protocol = protocol if protocol is not None else cfg.protocol
     n_pairs = n_pairs if n_pairs is not None else cfg.n_pairs
     noise = noise if noise is not None else cfg.noise
     tie_eps, pool_segments = cfg.tie_eps, cfg.pool_segments
-    if protocol not in ("pbrl", "zeroshot"): raise ValueError(f"protocol must be 'pbrl' or 'zeroshot', got {protocol!r}")
+    if not 0 <= noise <= 1: raise ConfigError(f"argument 'noise' must be in [0, 1], got {noise}")   # before any relabelling
+    if protocol not in ("pbrl", "zeroshot"): raise ConfigError(f"argument 'protocol' must be 'pbrl' or 'zeroshot', got {protocol!r}")
     k = k if k is not None else (cfg.segment_len if protocol == "pbrl" else 25)
     T, E = dataset.episode_len, dataset.n_episodes
-    if not 1 <= k <= T: raise ValueError(f"segment length k={k} must be in [1, episode length {T}]")
-    if n_pairs < 1: raise ValueError(f"n_pairs must be positive, got {n_pairs}")
-    if tie_eps < 0: raise ValueError(f"tie_eps must be >= 0, got {tie_eps}")
+    if not 1 <= k <= T: raise ConfigError(f"argument 'k' (segment length) is {k}; it must be in [1, episode length {T}]")
+    if n_pairs < 1: raise ConfigError(f"argument 'n_pairs' must be positive, got {n_pairs}")
+    if tie_eps < 0: raise ConfigError(f"argument 'tie_eps' must be ≥ 0, got {tie_eps}")
     g = rng(seed, "prefs", task_id, protocol, "segments")
     pool = None
     if protocol == "pbrl":
-        if E < 2: raise ValueError(f"the pbrl protocol pairs two different episodes; the dataset has {E}")
+        if E < 2: raise DataError(f"{getattr(dataset, 'path', 'dataset')}: the pbrl protocol pairs two different episodes; the dataset has {E}")
         e1 = g.integers(E, size=n_pairs)
         e2 = (e1 + g.integers(1, E, size=n_pairs)) % E                  # a different episode, uniformly
         s = g.integers(0, T - k + 1, size=(2, n_pairs))                  # 2 × n uniform valid starts
         starts1, starts2 = e1 * T + s[0], e2 * T + s[1]
     else:
-        if pool_segments < 2: raise ValueError(f"pool_segments must be at least 2, got {pool_segments}")
+        if pool_segments < 2: raise ConfigError(f"argument 'pool_segments' must be at least 2, got {pool_segments}")
         n_valid = E * (T - k + 1)                                        # valid starts in the dataset
-        if pool_segments > n_valid: raise ValueError(f"pool_segments={pool_segments} exceeds the {n_valid} valid segment starts")
+        if pool_segments > n_valid: raise ConfigError(f"argument 'pool_segments' is {pool_segments}, more than the {n_valid} valid segment starts")
         e, s = np.divmod(g.choice(n_valid, size=pool_segments, replace=False), T - k + 1)
         pool = e * T + s                                                 # distinct segments, uniform over valid starts
         i = g.integers(pool_segments, size=n_pairs)
@@ -344,7 +351,7 @@ def make_preferences(data_dir,                    # dataset cache folder, ExORL 
     prefs = scripted_preferences(ds, task_id, cfg, protocol=protocol, n_pairs=n_pairs, k=k, noise=noise, seed=seed)
     if out is None:
         root = getattr(ds, "path", None) or (data_dir if not hasattr(data_dir, "rewards_for") else None)
-        if root is None: raise ValueError("out= is needed when the dataset has no folder")
+        if root is None: raise ConfigError("make_preferences: argument 'out' is needed when the dataset has no folder")
         out = Path(root) / "prefs" / f"{task_id}_{protocol}_noise{noise:g}_seed{seed}.npz"
     path = prefs.save(out)
     if progress:

@@ -6,8 +6,10 @@
 from __future__ import annotations
 
 import csv
+import fcntl
 import hashlib
 import io
+import json as _json
 import os
 import shutil
 import time
@@ -22,36 +24,27 @@ from safetensors.torch import load as st_load, save as st_save
 from tqdm.auto import tqdm
 
 from .core import atomic_write_bytes, atomic_write_json, atomic_write_text, read_json
-from .config import Config, load_config, save_config
+from .config import Config, check_config, load_config, save_config
 
 # %% auto #0
-__all__ = ['STATE_FORMAT', 'NonFiniteLoss', 'CheckpointError', 'NonFiniteState', 'sha256', 'write_state', 'State',
-           'read_manifest', 'read_verified', 'read_state', 'require', 'optim_state', 'load_optim_state', 'prefixed',
-           'unprefixed', 'optims_state', 'load_optims_state', 'np_rng_state', 'np_rng_from_state',
-           'set_torch_gen_state', 'CsvLog', 'latest_checkpoint', 'with_last_good', 'Run']
+__all__ = ['STATE_FORMAT', 'sha256', 'manifest_digest', 'write_state', 'State', 'read_manifest', 'read_verified', 'read_state',
+           'require', 'optim_state', 'load_optim_state', 'prefixed', 'unprefixed', 'optims_state', 'load_optims_state',
+           'np_rng_state', 'np_rng_from_state', 'set_torch_gen_state', 'CsvLog', 'latest_checkpoint', 'with_last_good',
+           'clean_temp', 'first_nonfinite', 'Run']
 
 # %% ../nbs/02_runs.ipynb #079d1986
-class NonFiniteLoss(RuntimeError):
-    "A loss became NaN/inf during an update; raised before the optimiser step."
-    def __init__(self, step: int,      # the update that failed (1-based)
-                 name: str,            # which loss
-                 value: float,         # its value (nan / inf)
-                 extra: str = ""):     # appended to the message (e.g. the last good checkpoint)
-        self.step, self.name, self.value = step, name, value
-        super().__init__(f"update step {step}: {name} is not finite ({value}){extra}")
-
-class CheckpointError(ValueError):
-    "A checkpoint folder that is incomplete, corrupted, or does not match the requested config."
-
-class NonFiniteState(CheckpointError):
-    "A state to save or load holds NaN/inf (e.g. weights after an update with an infinite step size)."
-    def __init__(self, msg: str, tensor: str = ""):   # tensor: '<file stem>.<name>' of the first bad tensor
-        super().__init__(msg); self.tensor = tensor
+# the error types of runs and checkpoints live in `fbpbrl.errors`; they are importable from here too
+from .errors import CheckpointError, ConfigError, NonFiniteError, NonFiniteLoss, NonFiniteState
 
 # %% ../nbs/02_runs.ipynb #44d4634b
-STATE_FORMAT = 1
+STATE_FORMAT = 2     # 2: state.json carries its own SHA-256 (format 1, without it, is still read)
 
 def sha256(data: bytes) -> str: return hashlib.sha256(data).hexdigest()
+
+def manifest_digest(manifest: dict) -> str:
+    "SHA-256 of a manifest's canonical JSON, leaving out its own `manifest_sha256` field."
+    body = {k: v for k, v in manifest.items() if k != "manifest_sha256"}
+    return sha256(_json.dumps(body, sort_keys=True, separators=(",", ":"), allow_nan=False).encode())
 
 def write_state(path,                          # folder to create (replaced atomically if it exists)
                 tensors: dict,                 # {file stem: {name: Tensor}} → <stem>.safetensors
@@ -76,8 +69,9 @@ def write_state(path,                          # folder to create (replaced atom
         for stem, obj in (json or {}).items(): atomic_write_json(tmp / f"{stem}.json", obj)
         if config is not None: save_config(config, tmp / "config.json")
         files = {p.name: {"sha256": sha256(p.read_bytes()), "bytes": p.stat().st_size} for p in sorted(tmp.iterdir())}
-        atomic_write_json(tmp / "state.json", {"format": STATE_FORMAT, "kind": kind, "step": int(step),
-                                               "torch_version": torch.__version__, "files": files, "meta": meta})
+        manifest = {"format": STATE_FORMAT, "kind": kind, "step": int(step), "torch_version": torch.__version__,
+                    "files": files, "meta": meta}
+        atomic_write_json(tmp / "state.json", {**manifest, "manifest_sha256": manifest_digest(manifest)})
         if path.exists():
             old = path.parent / f".{path.name}.old-{os.getpid()}-{time.monotonic_ns()}"
             os.replace(path, old); os.replace(tmp, path); shutil.rmtree(old)
@@ -106,6 +100,27 @@ def _legacy_fb_manifest(m: dict) -> dict:
     return {**{k: v for k, v in m.items() if k not in _LEGACY_FB_META}, "kind": "fb-agent",
             "meta": {k: m[k] for k in _LEGACY_FB_META if k in m}}
 
+def _check_manifest(m: dict, mf: Path) -> dict:
+    "The schema of state.json: every field's type, and (format 2) its own SHA-256."
+    def bad(field, what): raise CheckpointError(f"{mf}: field '{field}' {what}")
+    for k in ("format", "kind", "step", "files", "meta"):
+        if k not in m: bad(k, "missing")
+    if m["format"] not in (1, STATE_FORMAT) or isinstance(m["format"], bool):
+        bad("format", f"is {m['format']!r}; this code reads 1 and {STATE_FORMAT}")
+    if m["format"] >= 2:
+        if not isinstance(m.get("manifest_sha256"), str): bad("manifest_sha256", "missing")
+        if m["manifest_sha256"] != manifest_digest(m): bad("manifest_sha256", "does not match the manifest (state.json was edited or corrupted)")
+    if not isinstance(m["kind"], str): bad("kind", f"must be a string, got {m['kind']!r}")
+    if isinstance(m["step"], bool) or not isinstance(m["step"], int) or m["step"] < 0: bad("step", f"must be an integer ≥ 0, got {m['step']!r}")
+    if not isinstance(m["meta"], dict): bad("meta", f"must be an object, got {type(m['meta']).__name__}")
+    if not isinstance(m["files"], dict): bad("files", f"must be an object, got {type(m['files']).__name__}")
+    for name, f in m["files"].items():
+        if not (isinstance(f, dict) and isinstance(f.get("sha256"), str) and len(f["sha256"]) == 64
+                and isinstance(f.get("bytes"), int) and not isinstance(f["bytes"], bool) and f["bytes"] >= 0):
+            bad(f"files.{name}", "must be {'sha256': 64 hex digits, 'bytes': integer ≥ 0}")
+        if "/" in name or name.startswith("."): bad(f"files.{name}", "is not a plain file name")
+    return m
+
 def read_manifest(path) -> dict:
     "The checked `state.json` of a state folder."
     path = Path(path); mf = path / "state.json"
@@ -113,11 +128,9 @@ def read_manifest(path) -> dict:
     if not mf.is_file(): raise CheckpointError(f"{mf}: missing (incomplete checkpoint)")
     try: manifest = read_json(mf)
     except ValueError as e: raise CheckpointError(str(e)) from None
+    if not isinstance(manifest, dict): raise CheckpointError(f"{mf}: top level must be an object")
     if "kind" not in manifest and "obs_dim" in manifest: manifest = _legacy_fb_manifest(manifest)
-    for k in ("format", "kind", "step", "files", "meta"):
-        if k not in manifest: raise CheckpointError(f"{mf}: missing field '{k}'")
-    if manifest["format"] != STATE_FORMAT: raise CheckpointError(f"{mf}: field 'format' is {manifest['format']}, this code reads {STATE_FORMAT}")
-    return manifest
+    return _check_manifest(manifest, mf)
 
 def read_verified(path: Path, name: str, manifest: dict) -> bytes:
     "The bytes of file `name` of a state folder, checked against the manifest's size and SHA-256."
@@ -232,7 +245,9 @@ def np_rng_from_state(state: dict, where: str = "state") -> np.random.Generator:
     "The numpy Generator of a state from `np_rng_state`; `where` names the file and field in errors."
     bg = _BIT_GENERATORS.get(state.get("bit_generator")) if isinstance(state, dict) else None
     if bg is None: raise CheckpointError(f"{where}: unknown bit generator")
-    gen = bg(); gen.state = state
+    gen = bg()
+    try: gen.state = state
+    except (TypeError, ValueError, KeyError, OverflowError) as e: raise CheckpointError(f"{where}: invalid generator state ({e})") from None
     return np.random.Generator(gen)
 
 def set_torch_gen_state(gen: torch.Generator, state: torch.Tensor, where: str = "state"):
@@ -284,6 +299,27 @@ def with_last_good(err: NonFiniteLoss, out_dir) -> NonFiniteLoss:
     return NonFiniteLoss(err.step, err.name, err.value, f"; last good checkpoint: {good if good else 'none'}")
 
 # %% ../nbs/02_runs.ipynb #19368aa7
+def _temp_names(folder: Path):
+    "Hidden temporary files and folders that `atomic_write_*` and `write_state` make next to their targets."
+    if not folder.is_dir(): return []
+    return [p for p in folder.iterdir() if p.name.startswith(".") and (p.name.endswith(".tmp") or ".tmp-" in p.name or ".old-" in p.name)]
+
+def clean_temp(out_dir, subfolders=("checkpoints",)) -> int:
+    "Remove what killed writers left in a folder and its `subfolders` (call only while holding the folder); returns how many."
+    out_dir = Path(out_dir); gone = 0
+    for folder in (out_dir, *(out_dir / s for s in subfolders)):
+        for p in _temp_names(folder):
+            shutil.rmtree(p, ignore_errors=True) if p.is_dir() else p.unlink(missing_ok=True); gone += 1
+    return gone
+
+def first_nonfinite(named: dict) -> str | None:
+    "The name of the first floating-point tensor (or module parameter / buffer) in `named` holding NaN/inf, else None."
+    for name, obj in named.items():
+        items = ([(f"{name}.{k}", t) for k, t in obj.state_dict().items()] if isinstance(obj, torch.nn.Module) else [(name, obj)])
+        for k, t in items:
+            if torch.is_tensor(t) and t.is_floating_point() and not torch.isfinite(t).all(): return k
+    return None
+
 class Run:
     "A resumable run folder: the resume check, config.json, train/eval logs, checkpoints and the loop's bar and NaN report."
     def __init__(self, out_dir,              # run folder
@@ -292,14 +328,23 @@ class Run:
                  resume: bool = False,       # continue from the latest checkpoint
                 ):
         self.out_dir, self.cfg, self.save = Path(out_dir), cfg, save
+        if self.out_dir.exists() and not self.out_dir.is_dir():
+            raise ConfigError(f"{self.out_dir}: is a file, not a run folder")
+        check_config(cfg, f"{self.out_dir / 'config.json'}")
         last = latest_checkpoint(self.out_dir)
         if last is not None and not resume:
-            raise FileExistsError(f"{self.out_dir} already holds checkpoints (latest {last.name}): pass resume=True to continue, or use another out_dir")
+            raise CheckpointError(f"{self.out_dir}: already holds checkpoints (latest {last.name}); resume it, or use another folder")
         self.resume_from = last if resume else None   # the checkpoint to load, or None for a fresh start
+        self._lock = None
 
     def open(self, start: int):
         "Create the folder, save config.json, and open train.csv / eval.csv keeping rows up to `start`."
-        self.out_dir.mkdir(parents=True, exist_ok=True); save_config(self.cfg, self.out_dir / "config.json")
+        self.out_dir.mkdir(parents=True, exist_ok=True)
+        self._lock = open(self.out_dir / ".lock", "w")                  # one process per run folder, released at exit
+        try: fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError: raise CheckpointError(f"{self.out_dir}: another process is training in this folder") from None
+        clean_temp(self.out_dir)                                       # what a killed run left half-written
+        save_config(self.cfg, self.out_dir / "config.json")
         self.train_log = CsvLog(self.out_dir / "train.csv", keep_until=start if start else None)
         self.eval_log = CsvLog(self.out_dir / "eval.csv", keep_until=start if start else None)
         return self
@@ -312,13 +357,24 @@ class Run:
         return p
 
     def finish(self, step: int):
-        "Leave at least one checkpoint (a run asked for zero steps)."
+        "Leave at least one checkpoint (a run asked for zero steps) and no temporary files."
         if latest_checkpoint(self.out_dir) is None: self.checkpoint(step)
+        clean_temp(self.out_dir); self.close()
+
+    def close(self):
+        "Release the run folder (also done by `finish`, by a loop that raised, and at process exit)."
+        if self._lock is not None: self._lock.close(); self._lock = None
+
+    def check_finite(self, step: int, named: dict):
+        "Raise `NonFiniteLoss` if a parameter of the modules / a tensor in `named` ({name: module or tensor}) is NaN/inf."
+        bad = first_nonfinite(named)
+        if bad is not None: raise NonFiniteLoss(step, f"'{bad}' after this update", float("nan"))
 
     @contextmanager
     def loop(self, start: int, total: int, desc: str, progress: bool = True):
         "Context for the step loop: yields the tqdm bar; a NonFiniteLoss leaves naming the last good checkpoint."
         bar = tqdm(total=total, initial=start, desc=desc, disable=not progress)
         try: yield bar
-        except NonFiniteLoss as e: raise with_last_good(e, self.out_dir) from None
+        except NonFiniteLoss as e: self.close(); raise with_last_good(e, self.out_dir) from None
+        except BaseException: self.close(); raise
         finally: bar.close()
