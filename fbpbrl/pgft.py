@@ -183,6 +183,7 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
 
     if variant == "bt": refresh_z_bt()
     if start == 0: evaluate(0)
+    log_every = math.gcd(pg.ckpt_every, 100)      # train.csv period: divides ckpt_every, so a resumed log equals an unbroken one
     window, t0, step = {}, time.perf_counter(), start
     with run.loop(start, total, f"PG-FT[{variant}]", progress) as bar:
         for step in range(start + 1, total + 1):
@@ -220,8 +221,8 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
             agent.update_targets()                                            # 4. Polyak
             agent.step += 1
             for k, v in m.items(): window[k] = window.get(k, 0.0) + float(v)
-            if step % 100 == 0 or step == total:
-                nlog = step - max(start, (step - 1) // 100 * 100)                # steps in this window (fewer right after a resume)
+            if step % log_every == 0 or step == total:
+                nlog = step - max(start, (step - 1) // log_every * log_every)  # steps in this window (never across a resume)
                 run.train_log.write({"step": step, "wall_s": round(time.perf_counter() - t0, 3), **{k: v / nlog for k, v in window.items()}})
                 bar.set_postfix({k: f"{v / nlog:.3g}" for k, v in window.items() if k in ("fb_loss", "pref_loss", "q_loss")}); window = {}
             if variant == "bt" and pg.eval_every > 0 and step % pg.eval_every == 0: refresh_z_bt()
