@@ -345,6 +345,9 @@ def make_preferences(data_dir,                    # dataset cache folder, ExORL 
     "Build the scripted preference set of a task on a dataset and save it; returns the file's path."
     protocol = protocol if protocol is not None else cfg.protocol
     noise = noise if noise is not None else cfg.noise
+    check_config(cfg, "make_preferences: cfg")                     # bad arguments fail before the (slow) relabelling
+    if not 0 <= noise <= 1: raise ConfigError(f"make_preferences: argument 'noise' must be in [0, 1], got {noise}")
+    if protocol not in ("pbrl", "zeroshot"): raise ConfigError(f"make_preferences: argument 'protocol' must be 'pbrl' or 'zeroshot', got {protocol!r}")
     ds = open_dataset(data_dir, progress)
     sig = inspect.signature(ds.rewards_for).parameters
     if "progress" in sig: ds.rewards_for(task_id, progress=progress)   # relabel (and cache) with a progress bar first
