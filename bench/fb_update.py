@@ -67,13 +67,17 @@ def analytic_update_flops(obs, act, d, hf, hb, ha, n, ens=2) -> dict:
     return phases
 
 
-def measure_peak(dtype, size=4096, reps=5) -> float:
-    "FLOP/s of a size × size matmul in `dtype` (median of `reps`)."
-    a = torch.randn(size, size, dtype=dtype); b = torch.randn(size, size, dtype=dtype)
+def sync(device):
+    if device.type == "cuda": torch.cuda.synchronize(device)
+
+
+def measure_peak(dtype, size=4096, reps=5, device=torch.device("cpu")) -> float:
+    "FLOP/s of a size × size matmul in `dtype` on `device` (median of `reps`)."
+    a = torch.randn(size, size, dtype=dtype, device=device); b = torch.randn(size, size, dtype=dtype, device=device)
     for _ in range(2): a @ b
     ts = []
     for _ in range(reps):
-        t = time.perf_counter(); a @ b; ts.append(time.perf_counter() - t)
+        sync(device); t = time.perf_counter(); a @ b; sync(device); ts.append(time.perf_counter() - t)
     return 2 * size**3 / float(np.median(ts))
 
 
@@ -86,40 +90,55 @@ def main(argv=None):
     p.add_argument("--dtype", choices=["fp32", "bf16"], default="fp32")
     p.add_argument("--steps", type=int, default=20); p.add_argument("--warmup", type=int, default=3)
     p.add_argument("--breakdown", action="store_true", help="print the analytic FLOPs per phase")
+    p.add_argument("--device", default="cpu", help="cpu or cuda")
+    p.add_argument("--compile", action="store_true", help="torch.compile the F, B and actor networks (and targets)")
+    p.add_argument("--total", type=int, default=3_000_000, help="updates of a full run, for the projected time")
     a = p.parse_args(argv)
     torch.set_num_threads(a.threads)
     bf16 = a.dtype == "bf16"
     cfg = dataclasses.replace(get_config("paper", "walker").fb, z_dim=a.z_dim, hidden_f=a.hidden_f, hidden_b=a.hidden_b,
                               hidden_actor=a.hidden_actor, batch_size=a.batch, bf16=bf16)
-    agent = FBAgent(FBModel(a.obs_dim, a.action_dim, cfg, seed=0), cfg, seed=0)
+    device = torch.device(a.device)
+    agent = FBAgent(FBModel(a.obs_dim, a.action_dim, cfg, seed=0).to(device), cfg, seed=0)
+    t_compile = time.perf_counter()
+    if a.compile:
+        for name in ("f_net", "b_net", "actor_net"): setattr(agent.model, name, torch.compile(getattr(agent.model, name), dynamic=False))
+        agent.target_f, agent.target_b = torch.compile(agent.target_f, dynamic=False), torch.compile(agent.target_b, dynamic=False)
     g = np.random.default_rng(0)
     batch = agent.to_tensors({"obs": g.normal(size=(a.batch, a.obs_dim)), "action": g.uniform(-1, 1, (a.batch, a.action_dim)),
                               "next_obs": g.normal(size=(a.batch, a.obs_dim)), "discount": np.ones((a.batch, 1))})
     for _ in range(a.warmup): agent.update(batch)
+    sync(device); t_compile = time.perf_counter() - t_compile
+    if device.type == "cuda": torch.cuda.reset_peak_memory_stats(device)
     ts = []
     for _ in range(a.steps):
-        t = time.perf_counter(); agent.update(batch); ts.append(time.perf_counter() - t)
+        sync(device); t = time.perf_counter(); agent.update(batch); sync(device); ts.append(time.perf_counter() - t)
     ts = np.array(ts); med = float(np.median(ts))
+    peak_mem = torch.cuda.max_memory_allocated(device) / 2**30 if device.type == "cuda" else None
 
     phases = analytic_update_flops(a.obs_dim, a.action_dim, a.z_dim, a.hidden_f, a.hidden_b, a.hidden_actor, a.batch, cfg.ensemble)
     analytic = sum(phases.values())
-    with FlopCounterMode(display=False) as fc:
-        agent.update(batch)
-    counted = fc.get_total_flops()
-    peak = measure_peak(torch.bfloat16 if bf16 else torch.float32)
+    if a.compile: counted = float("nan")       # FlopCounterMode does not see inside compiled graphs
+    else:
+        with FlopCounterMode(display=False) as fc:
+            agent.update(batch)
+        counted = fc.get_total_flops()
+    peak = measure_peak(torch.bfloat16 if bf16 else torch.float32, 8192 if device.type == "cuda" else 4096, device=device)
 
     print(f"FB update  obs {a.obs_dim} act {a.action_dim} z {a.z_dim}  h_F {a.hidden_f} h_B {a.hidden_b} h_pi {a.hidden_actor}"
-          f"  batch {a.batch}  {a.dtype}  threads {a.threads}  ({a.steps} timed, {a.warmup} warm-up)")
+          f"  batch {a.batch}  {a.dtype}  threads {a.threads}  {device}{'  compiled' if a.compile else ''}  ({a.steps} timed, {a.warmup} warm-up)")
     print(f"  time/update     median {med * 1e3:8.1f} ms   (min {ts.min() * 1e3:.1f}, max {ts.max() * 1e3:.1f})")
-    print(f"  updates/s       {1 / med:8.2f}            ({600 / med:,.0f} updates in 10 min)")
+    print(f"  updates/s       {1 / med:8.2f}            ({600 / med:,.0f} updates in 10 min; {a.total:,} updates in {a.total * med / 3600:,.1f} h)")
+    print(f"  warm-up         {t_compile:8.1f} s" + ("   (including compilation)" if a.compile else ""))
+    if peak_mem is not None: print(f"  peak memory     {peak_mem:8.2f} GiB (torch.cuda.max_memory_allocated)")
     print(f"  FLOPs/update    analytic {analytic / 1e9:8.3f} GFLOP   FlopCounterMode {counted / 1e9:8.3f} GFLOP"
           f"   (ratio {counted / analytic:.4f})")
     print(f"  achieved        {analytic / med / 1e9:8.1f} GFLOP/s")
-    print(f"  matmul peak     {peak / 1e9:8.1f} GFLOP/s  ({a.dtype} 4096² matmul, {a.threads} threads)"
+    print(f"  matmul peak     {peak / 1e9:8.1f} GFLOP/s  ({a.dtype} square matmul on {device}, {a.threads} threads)"
           f"   -> {analytic / med / peak:6.1%} of peak")
     if a.breakdown:
         for k, v in phases.items(): print(f"    {k:<40} {v / 1e9:8.3f} GFLOP")
-        print("  FlopCounterMode by op:", {str(k): round(v / 1e9, 3) for k, v in fc.get_flop_counts()["Global"].items()})
+        if not a.compile: print("  FlopCounterMode by op:", {str(k): round(v / 1e9, 3) for k, v in fc.get_flop_counts()["Global"].items()})
 
 
 if __name__ == "__main__":
