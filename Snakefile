@@ -13,6 +13,7 @@
 #             (all four domains) goes into SUITES below.
 #   domains   a subset of the suite's domains, e.g. domains=pointmass (default: all of them)
 #   threads   torch threads per stage (default: 1 on the CPU presets, so `--cores 2` runs two stages at once; 8 on paper)
+#   from_scratch  true: pre-train FB even where zoo/ holds a model trained on the same data with the same FB config
 #
 # Staleness: Snakemake reruns a stage when its notebook, its papermill parameters, its shell command, or an fbpbrl
 # module the notebook imports (directly or through other fbpbrl modules, found with `ast` below) changed, and then
@@ -63,11 +64,11 @@ def _seeds(v):
     if len(set(seeds)) != len(seeds): raise ValueError(f"config seeds={v!r}: duplicate seed")
     return seeds
 
-def _bool(v):
+def _bool(v, name="variants"):
     if isinstance(v, bool): return v
     if str(v).lower() in ("1", "true", "yes", "on"): return True
     if str(v).lower() in ("0", "false", "no", "off", ""): return False
-    raise ValueError(f"config variants={v!r}: expected true or false")
+    raise ValueError(f"config {name}={v!r}: expected true or false")
 
 PRESET = str(config.get("preset", "quick"))
 if PRESET not in PRESETS: raise ValueError(f"config preset={PRESET!r}: expected one of {sorted(PRESETS)}")
@@ -75,6 +76,7 @@ SUITE = str(config.get("suite", "main"))
 if SUITE not in SUITES: raise ValueError(f"config suite={SUITE!r}: expected one of {sorted(SUITES)}")
 SEEDS = _seeds(config.get("seeds", 0))
 VARIANTS = _bool(config.get("variants", False))
+FROM_SCRATCH = _bool(config.get("from_scratch", False), "from_scratch")   # pre-train even where zoo/ has a model for the data
 PAPER = PRESET == "paper"
 THREADS = int(config.get("threads", 8 if PAPER else 1))
 if THREADS < 1: raise ValueError(f"config threads={THREADS}: expected a positive integer")
@@ -212,13 +214,15 @@ rule collect:
     params: pm=pm(base)
     shell: RUN_T
 
+ZOO_FILES = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "zoo").glob("*/*") if p.is_file())   # a new or changed model reruns pre-training
+
 rule pretrain:
-    input: code_deps("21_pretrain.ipynb"), "results/data_{domain}_s{seed}.json", nb="nbs/21_pretrain.ipynb"
+    input: code_deps("21_pretrain.ipynb"), "results/data_{domain}_s{seed}.json", ZOO_FILES, nb="nbs/21_pretrain.ipynb"
     output: json="results/fb_{domain}_s{seed}.json", nb="results/executed/pretrain_{domain}_s{seed}.ipynb"
     log: "results/logs/pretrain_{domain}_s{seed}.log"
     threads: THREADS
     resources: gpu=GPU
-    params: pm=pm(base)
+    params: pm=pm(lambda w: {**base(w), "from_scratch": FROM_SCRATCH})
     shell: RUN_T
 
 def task_params(w):

@@ -375,4 +375,9 @@ d = { 'settings': { 'branch': 'main',
                              'fbpbrl.runs.sha256': ('runs.html#sha256', 'fbpbrl/runs.py'),
                              'fbpbrl.runs.unprefixed': ('runs.html#unprefixed', 'fbpbrl/runs.py'),
                              'fbpbrl.runs.with_last_good': ('runs.html#with_last_good', 'fbpbrl/runs.py'),
-                             'fbpbrl.runs.write_state': ('runs.html#write_state', 'fbpbrl/runs.py')}}}
+                             'fbpbrl.runs.write_state': ('runs.html#write_state', 'fbpbrl/runs.py')},
+            'fbpbrl.zoo': { 'fbpbrl.zoo.export_zoo': ('zoo.html#export_zoo', 'fbpbrl/zoo.py'),
+                            'fbpbrl.zoo.find_zoo': ('zoo.html#find_zoo', 'fbpbrl/zoo.py'),
+                            'fbpbrl.zoo.fits': ('zoo.html#fits', 'fbpbrl/zoo.py'),
+                            'fbpbrl.zoo.install_zoo': ('zoo.html#install_zoo', 'fbpbrl/zoo.py'),
+                            'fbpbrl.zoo.zoo_root': ('zoo.html#zoo_root', 'fbpbrl/zoo.py')}}}

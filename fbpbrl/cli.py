@@ -129,7 +129,7 @@ def _pretrain(a):
 
 def _reproduce(a):
     extra = a.snakemake_args[1:] if a.snakemake_args[:1] == ["--"] else a.snakemake_args
-    cfg = {"domains": ",".join(a.domains)} if a.domains else None
+    cfg = {**({"domains": ",".join(a.domains)} if a.domains else {}), **({"from_scratch": "true"} if a.from_scratch else {})} or None
     rc = reproduce(a.preset, a.seeds, a.variants, a.suite, a.cores, a.gpus, a.dry_run, cfg, extra)
     if rc: print(f"fbpbrl reproduce: error: snakemake exited with status {rc} (stage logs: results/logs/)", file=sys.stderr); sys.exit(rc)
 
@@ -181,6 +181,7 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--cores", type=int, default=2, help="snakemake --cores (default: 2, two 1-thread stages at a time)")
     r.add_argument("--gpus", type=int, default=1, help="GPU stages at a time on the paper preset (default: 1)")
     r.add_argument("--dry-run", "-n", action="store_true", help="list what would run, and why")
+    r.add_argument("--from-scratch", action="store_true", help="pre-train FB even where zoo/ has a model for the same data and config")
     r.add_argument("snakemake_args", nargs=argparse.REMAINDER, help="after --: more snakemake arguments")
     r.set_defaults(fn=_reproduce)
     for s in (c, q, t, r):                           # `--debug` also after the command (`fbpbrl pretrain ... --debug`)
