@@ -214,10 +214,11 @@ rule collect:
     params: pm=pm(base)
     shell: RUN_T
 
-ZOO_FILES = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "zoo").glob("*/*") if p.is_file())   # a new or changed model reruns pre-training
+def zoo_files(w):   # zoo/<domain>_*/: a new or changed pre-trained model of this domain reruns its pre-training stage
+    return sorted(str(p.relative_to(ROOT)) for p in (ROOT / "zoo").glob(f"{w.domain}_*/*") if p.is_file())
 
 rule pretrain:
-    input: code_deps("21_pretrain.ipynb"), "results/data_{domain}_s{seed}.json", ZOO_FILES, nb="nbs/21_pretrain.ipynb"
+    input: code_deps("21_pretrain.ipynb"), "results/data_{domain}_s{seed}.json", zoo_files, nb="nbs/21_pretrain.ipynb"
     output: json="results/fb_{domain}_s{seed}.json", nb="results/executed/pretrain_{domain}_s{seed}.ipynb"
     log: "results/logs/pretrain_{domain}_s{seed}.log"
     threads: THREADS

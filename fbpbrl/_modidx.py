@@ -380,4 +380,6 @@ d = { 'settings': { 'branch': 'main',
                             'fbpbrl.zoo.find_zoo': ('zoo.html#find_zoo', 'fbpbrl/zoo.py'),
                             'fbpbrl.zoo.fits': ('zoo.html#fits', 'fbpbrl/zoo.py'),
                             'fbpbrl.zoo.install_zoo': ('zoo.html#install_zoo', 'fbpbrl/zoo.py'),
+                            'fbpbrl.zoo.origin': ('zoo.html#origin', 'fbpbrl/zoo.py'),
+                            'fbpbrl.zoo.use_zoo': ('zoo.html#use_zoo', 'fbpbrl/zoo.py'),
                             'fbpbrl.zoo.zoo_root': ('zoo.html#zoo_root', 'fbpbrl/zoo.py')}}}

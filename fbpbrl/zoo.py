@@ -6,6 +6,8 @@
 from __future__ import annotations
 
 import dataclasses
+import os
+import time
 from pathlib import Path
 
 import numpy as np
@@ -13,12 +15,12 @@ import torch
 
 from .core import repo_root, rng
 from .config import Config, load_config
-from .errors import CheckpointError
-from .runs import Run, read_manifest, read_state, write_state
+from .errors import CheckpointError, ConfigError
+from .runs import Run, latest_checkpoint, read_manifest, read_state, write_state
 from .fb import CKPT_KIND, RESUMABLE_FIELDS, FBAgent, FBModel, _load_module, save_checkpoint
 
 # %% auto #0
-__all__ = ['ZOO_KIND', 'DTYPES', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo']
+__all__ = ['ZOO_KIND', 'DTYPES', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo', 'origin', 'use_zoo']
 
 # %% ../nbs/10a_zoo.ipynb #60c94444
 ZOO_KIND = "fb-zoo"
@@ -34,8 +36,10 @@ def export_zoo(ckpt,                      # an FB checkpoint folder (`fb.save_ch
                provenance: dict | None = None, # how it was made: command, revision, wall time, data collection
               ) -> Path:
     "Write the inference-and-targets part of a checkpoint as a compact zoo entry."
-    if dtype not in DTYPES: raise ValueError(f"dtype {dtype!r}: choose one of {sorted(DTYPES)}")
+    if dtype not in DTYPES: raise ConfigError(f"export_zoo: argument 'dtype' is {dtype!r}; choose one of {sorted(DTYPES)}")
     st = read_state(ckpt, kind=CKPT_KIND, only=("config.json", "weights.safetensors"))
+    if not Path(out).name.startswith(f"{st.config.domain}_"):    # the main job's staleness check finds entries by this name
+        raise ConfigError(f"export_zoo: argument 'out' is {out}; name a {st.config.domain} entry '{st.config.domain}_<name>'")
     small = {k: v.to(DTYPES[dtype]) if v.is_floating_point() else v for k, v in st.tensors["weights"].items()}
     meta = {"obs_dim": st.meta["obs_dim"], "action_dim": st.meta["action_dim"], "dtype": dtype,
             "dataset_fingerprint": (st.meta.get("extra") or {}).get("dataset_fingerprint"), "provenance": provenance or {}}
@@ -74,8 +78,35 @@ def install_zoo(entry,          # a zoo folder (`find_zoo`)
     _load_module(model, w, "model.", wfile); _load_module(agent.target_f, w, "target_f.", wfile); _load_module(agent.target_b, w, "target_b.", wfile)
     agent.step = st.step
     extra = {"dataset_fingerprint": st.meta["dataset_fingerprint"],
-             "zoo": {"entry": entry.name, "trained_seed": st.config.seed, "dtype": st.meta["dtype"], **st.meta["provenance"]}}
+             "zoo": {"entry": entry.name, "entry_sha256": read_manifest(entry)["manifest_sha256"], "trained_seed": st.config.seed,
+                     "dtype": st.meta["dtype"], **st.meta["provenance"]}}
     data_rng = rng(cfg.seed, "fb-batches")
     run = Run(run_dir, cfg, lambda path, step: save_checkpoint(path, agent, step, cfg, data_rng, extra)).open(st.step)
     path = run.checkpoint(st.step); run.finish(st.step)
     return path
+
+# %% ../nbs/10a_zoo.ipynb #6d426dd8
+def origin(run_dir) -> str | None:
+    "Where a run folder's FB came from: 'zoo/<entry>@<sha>' (installed), 'trained' (pre-trained here) or None (no checkpoint)."
+    ck = latest_checkpoint(run_dir)
+    if ck is None: return None
+    z = (read_manifest(ck)["meta"].get("extra") or {}).get("zoo")
+    return f"zoo/{z['entry']}@{z.get('entry_sha256', '')[:12]}" if z else "trained"
+
+def use_zoo(run_dir,                  # the FB run folder of this stage
+            cfg: Config,              # its config
+            fingerprint: str,         # its dataset's fingerprint
+            from_scratch: bool = False, # ignore the zoo: pre-train here
+            root=None,                # zoo folder (default `zoo_root()`)
+           ) -> Path | None:
+    "Install the fitting zoo entry into `run_dir` (moving aside a folder of the other kind); returns it, or None: pre-train."
+    run_dir = Path(run_dir)
+    entry = None if from_scratch else find_zoo(cfg, fingerprint, root)
+    want = f"zoo/{entry.name}@{read_manifest(entry)['manifest_sha256'][:12]}" if entry is not None else "trained"
+    have = origin(run_dir)
+    if have is not None and have != want:
+        aside = run_dir.with_name(f"{run_dir.name}.{have.split('@')[0].replace('/', '-')}-{time.strftime('%Y%m%d-%H%M%S')}")
+        os.replace(run_dir, aside)
+        print(f"{run_dir}: held a {have} FB, not the {want} one this run uses; moved to {aside.name}")
+    if entry is not None and origin(run_dir) is None: install_zoo(entry, run_dir, cfg)
+    return entry
