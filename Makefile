@@ -16,6 +16,7 @@ PRESET ?= quick
 SEEDS ?= 0
 SUITE ?= main
 VARIANTS ?=
+FROM_SCRATCH ?=
 CORES ?= 2
 ARGS ?=
 
@@ -40,9 +41,10 @@ test: install
 # on the Snakefile, through `fbpbrl reproduce`, which first removes the lock left by a killed run (when no other
 # snakemake works here). More seeds and the PG-FT variants: make reproduce SEEDS="0 1 2" VARIANTS=1
 # A dry run: make reproduce ARGS=--dry-run; everything again: make reproduce ARGS=--forceall
+# Pre-train FB even where zoo/ has a model for the data: make reproduce FROM_SCRATCH=1
 reproduce: $(VENV)/.installed-run
 	$(BIN)/fbpbrl reproduce --preset $(PRESET) --seeds $(SEEDS) --suite $(SUITE) --cores $(CORES) \
-	  $(if $(filter 1 true yes,$(VARIANTS)),--variants) -- $(ARGS)
+	  $(if $(filter 1 true yes,$(VARIANTS)),--variants) $(if $(filter 1 true yes,$(FROM_SCRATCH)),--from-scratch) -- $(ARGS)
 
 export: install
 	$(BIN)/nbdev_export
