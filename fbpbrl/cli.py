@@ -90,7 +90,8 @@ def _collect(a):
     cfg = get_config(a.preset, a.domain, a.seed)
     out = Path(a.out) if a.out else Layout(Path.cwd()).data(a.domain, a.algo, cfg.preset, a.seed)   # the main job's tree
     collect(a.domain, a.algo, a.steps, out, cfg.data, seed=a.seed)
-    print(Dataset.from_episodes(out / "buffer").path)        # the cache that `fbpbrl pretrain --data` reads
+    n = -(-a.steps // 1000)                                    # the episodes asked for, even if the folder holds more
+    print(Dataset.from_episodes(out / "buffer", max_episodes=n).path)   # the cache that `fbpbrl pretrain --data` reads
 
 def _prefs(a):
     from fbpbrl.prefs import domain_of, make_preferences

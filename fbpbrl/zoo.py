@@ -85,7 +85,7 @@ def install_zoo(entry,          # a zoo folder (`find_zoo`)
     path = run.checkpoint(st.step); run.finish(st.step)
     return path
 
-# %% ../nbs/10a_zoo.ipynb #6d426dd8
+# %% ../nbs/10a_zoo.ipynb #cb0fb37a
 def origin(run_dir) -> str | None:
     "Where a run folder's FB came from: 'zoo/<entry>@<sha>' (installed), 'trained' (pre-trained here) or None (no checkpoint)."
     ck = latest_checkpoint(run_dir)
