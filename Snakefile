@@ -5,6 +5,7 @@
 #   snakemake --cores 2 --dry-run                           # what is stale, and why (--summary: per output file)
 #   snakemake --profile profiles/slurm --config preset=paper    # on a SLURM cluster
 #
+# Targets: all (default, the main job); curves (FB learning curves, 24_fb_curves: hours on a CPU, see below)
 # Config values (--config key=value):
 #   preset    smoke | quick | paper (default quick)
 #   seeds     seeds of the per-seed stages: 0, "0,1,2" or "0 1 2" (default 0)
@@ -250,6 +251,62 @@ rule variants:
     resources: gpu=GPU
     params: pm=pm(variant_params)
     shell: RUN_T
+
+# ---------------------------------------------------------------- FB learning curves (not part of the main job)
+# `fbpbrl reproduce -- curves`: FB with the true reward against updates for the settings below (24_fb_curves), each
+# on a prefix of one 1,000-episode collection per domain in the main job's data folder (its first 100 episodes are
+# the main job's quick data). Hours per run on a CPU; every run resumes where it stopped.
+CURVE_GRID = {
+    "walker_e100_h256": dict(domain="walker", episodes=100),
+    "walker_e300_h256": dict(domain="walker", episodes=300),
+    "walker_e1000_h256": dict(domain="walker", episodes=1000),
+    "walker_e1000_h512": dict(domain="walker", episodes=1000, hidden=512),
+    "walker_e1000_h1024_bf16": dict(domain="walker", episodes=1000, hidden=1024, bf16=True),
+    "walker_e1000_h256_b1024": dict(domain="walker", episodes=1000, batch=1024),
+    "walker_e100_h256_lr1e-3": dict(domain="walker", episodes=100, lr=1e-3),
+    "pointmass_e100_h256": dict(domain="pointmass", episodes=100),
+    "pointmass_e1000_h256": dict(domain="pointmass", episodes=1000),
+}
+SMOKE = PRESET == "smoke"
+CURVES = {k: dict(v, episodes=2 if SMOKE else v["episodes"]) for k, v in CURVE_GRID.items()
+          if not SMOKE or k in ("walker_e100_h256", "walker_e1000_h512")}
+CURVE_COLLECTED, CURVE_STEPS, CURVE_EVAL = (3, 20, 10) if SMOKE else (1000, 200_000, 10_000)
+
+def curve_base(domain):
+    return {"domain": domain, "algo": algo(domain), "preset": PRESET, "seed": 0, "collected": CURVE_COLLECTED}
+
+def curve_data_params(w):
+    sizes = sorted({c["episodes"] for c in CURVES.values() if c["domain"] == w.domain})
+    return {**curve_base(w.domain), "collect_only": True, "prefixes": ",".join(map(str, sizes))}
+
+def curve_params(w):
+    c = CURVES[w.curve]
+    return {**curve_base(c["domain"]), "episodes": c["episodes"], "hidden": 0 if SMOKE else c.get("hidden", 0),
+            "batch": 0 if SMOKE else c.get("batch", 0), "lr": c.get("lr", 0.0), "bf16": c.get("bf16", False),
+            "steps": CURVE_STEPS, "eval_every": CURVE_EVAL, "name": w.curve}
+
+def curve_inputs(w): return [*code_deps("24_fb_curves.ipynb"), f"results/curve_data_{CURVES[w.curve]['domain']}_s0.json"]
+
+rule curve_data:
+    input: code_deps("24_fb_curves.ipynb"), nb="nbs/24_fb_curves.ipynb"
+    output: json="results/curve_data_{domain}_s0.json", nb="results/executed/curve_data_{domain}.ipynb"
+    log: "results/logs/curve_data_{domain}.log"
+    threads: THREADS
+    params: pm=pm(curve_data_params)
+    shell: RUN_T
+
+rule curve:
+    input: curve_inputs, nb="nbs/24_fb_curves.ipynb"
+    output: json="results/curve_{curve}.json", nb="results/executed/curve_{curve}.ipynb"
+    wildcard_constraints: curve="|".join(re.escape(k) for k in CURVES)
+    log: "results/logs/curve_{curve}.log"
+    threads: THREADS
+    resources: gpu=GPU
+    params: pm=pm(curve_params)
+    shell: RUN_T
+
+rule curves:
+    input: [f"results/curve_{k}.json" for k in CURVES]
 
 # the tables (figures/ copies and the plots are written too, but are not outputs: committed files)
 rule results:
