@@ -18,6 +18,7 @@ from .core import rng, torch_generator
 from .runs import CheckpointError, prefixed, read_state, require, write_state
 from .config import BTConfig
 from .data import segment_rows, transition_rows
+from .prefs import check_starts
 from .losses import logistic_pref_loss
 
 # %% auto #0
@@ -82,6 +83,7 @@ def train_bt_reward(dataset,            # .observation, .episode_len, .obs_dim
     obs_dim = dataset.observation.shape[1]
     model = RewardEnsemble(obs_dim, cfg.members, cfg.hidden, cfg.layers, seed)
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
+    check_starts(prefs, dataset)
     rows1 = segment_rows(prefs.starts1, prefs.k, dataset.episode_len)  # n × k
     rows2 = segment_rows(prefs.starts2, prefs.k, dataset.episode_len)
     labels = torch.as_tensor(np.asarray(prefs.labels), dtype=torch.float32)

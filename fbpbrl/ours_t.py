@@ -12,6 +12,7 @@ from .core import rng
 from .config import CPTSConfig
 from .cpts import Certificate, solve_cpts
 from .data import embed_segments
+from .prefs import check_starts
 from .losses import hb_estimate
 
 
@@ -28,6 +29,7 @@ def ours_t(model,                 # has .backward(obs) → n × d (an FBModel)
           ) -> tuple[torch.Tensor, Certificate]:
     "Ours-T: z* = argmin_z L_pref(z) over the preference pairs, F and B frozen."
     cfg = cfg or CPTSConfig()
+    check_starts(prefs, dataset)
     b1 = embed_segments(model.backward, dataset.observation, prefs.starts1, prefs.k, dataset.episode_len, device=device)
     b2 = embed_segments(model.backward, dataset.observation, prefs.starts2, prefs.k, dataset.episode_len, device=device)
     metric = None

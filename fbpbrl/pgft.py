@@ -19,7 +19,8 @@ from .errors import ConfigError, NonFiniteLoss, NonFiniteState, PreferenceError
 from .runs import Run, load_optim_state, optim_state, require
 from .fb import FBAgent, autocast, load_checkpoint, noisy_action, save_checkpoint
 from .losses import hb_estimate, margin_loss, pref_logits, pref_loss, project_sphere
-from .data import check_segments, segment_rows
+from .data import segment_rows
+from .prefs import check_starts
 
 # %% auto #0
 __all__ = ['VARIANTS', 'PrefBatcher', 'pref_term', 'pref_accuracy', 'ranking_form', 'hb_eigs', 'realizability_mse', 'curve_eval',
@@ -32,10 +33,7 @@ class PrefBatcher:
     "Preference pairs as row arrays, embedded on demand through a (trainable) backward network."
     def __init__(self, dataset, prefs):
         self.obs, self.k = dataset.observation, prefs.k
-        T = dataset.episode_len; N = getattr(dataset, "n_transitions", len(dataset.observation) // (T + 1) * T)
-        for name in ("starts1", "starts2"):       # a set loaded without its dataset: check the bounds here, not deep in numpy
-            check_segments(getattr(prefs, name), prefs.k, T, N,
-                           f"{getattr(prefs, 'source', None) or 'preferences'}: field '{name}'", PreferenceError)
+        check_starts(prefs, dataset)          # a set loaded without its dataset: check the bounds here, not deep in numpy
         self.rows1 = segment_rows(prefs.starts1, prefs.k, dataset.episode_len)   # n × k
         self.rows2 = segment_rows(prefs.starts2, prefs.k, dataset.episode_len)
         self.labels = torch.as_tensor(np.asarray(prefs.labels), dtype=torch.float32)

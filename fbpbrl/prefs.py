@@ -22,8 +22,8 @@ from .data import check_segments, segment_returns
 
 
 # %% auto #0
-__all__ = ['PROTOCOLS', 'FORMAT', 'PreferenceSet', 'domain_of', 'teacher_labels', 'corrupt_labels', 'scripted_preferences',
-           'label_stats', 'open_dataset', 'make_preferences']
+__all__ = ['PROTOCOLS', 'FORMAT', 'PreferenceSet', 'check_starts', 'domain_of', 'teacher_labels', 'corrupt_labels',
+           'scripted_preferences', 'label_stats', 'open_dataset', 'make_preferences']
 
 # %% ../nbs/09_prefs.ipynb #4847b6b1
 from .errors import PreferenceError
@@ -218,6 +218,15 @@ class PreferenceSet:
         prefs = cls(**kw)
         if dataset is not None: prefs.check_dataset(dataset, src)
         return prefs
+
+# %% ../nbs/09_prefs.ipynb #8ecf3f8d
+def check_starts(prefs,      # has starts1, starts2, k (a PreferenceSet, or a stand-in)
+                 dataset,    # has observation (rows) and episode_len
+                ):
+    "Refuse segments outside `dataset` or across an episode end, wherever a set first meets its data (a `PreferenceError`)."
+    T = dataset.episode_len; N = getattr(dataset, "n_transitions", len(dataset.observation) // (T + 1) * T)
+    for name in ("starts1", "starts2"):
+        check_segments(getattr(prefs, name), prefs.k, T, N, f"{getattr(prefs, 'source', None) or 'preferences'}: field '{name}'", PreferenceError)
 
 # %% ../nbs/09_prefs.ipynb #5d2d0e6c
 def domain_of(task_id: str) -> str:
