@@ -219,7 +219,7 @@ class PreferenceSet:
         if dataset is not None: prefs.check_dataset(dataset, src)
         return prefs
 
-# %% ../nbs/09_prefs.ipynb #8ecf3f8d
+# %% ../nbs/09_prefs.ipynb #7d879874
 def check_starts(prefs,      # has starts1, starts2, k (a PreferenceSet, or a stand-in)
                  dataset,    # has observation (rows) and episode_len
                 ):
