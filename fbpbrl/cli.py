@@ -178,7 +178,7 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--seeds", type=int, nargs="+", default=[0], help="seeds of the per-seed stages (default: 0)")
     r.add_argument("--variants", action="store_true", help="also run the PG-FT variants (dot form, margin, FB-BT-FT) on walker")
     r.add_argument("--suite", default="main", help="which tasks (default: main)")
-    r.add_argument("--domains", nargs="+", default=None, help="only these of the suite's domains")
+    r.add_argument("--domains", nargs="+", default=None, choices=DOMAINS, help="only these of the suite's domains")
     r.add_argument("--cores", type=int, default=2, help="snakemake --cores (default: 2, two 1-thread stages at a time)")
     r.add_argument("--gpus", type=int, default=1, help="GPU stages at a time on the paper preset (default: 1)")
     r.add_argument("--dry-run", "-n", action="store_true", help="list what would run, and why")
