@@ -6,7 +6,6 @@
 from __future__ import annotations
 
 import copy
-import fcntl
 import math
 import shutil
 import time
@@ -20,7 +19,7 @@ import torch.nn.functional as F
 from tqdm.auto import tqdm
 
 from .core import atomic_write_bytes, atomic_write_json, read_json, rng
-from .runs import (CheckpointError, clean_temp, load_optims_state, np_rng_from_state, np_rng_state, optims_state, prefixed, read_state,
+from .runs import (CheckpointError, clean_temp, hold_folder, load_optims_state, np_rng_from_state, np_rng_state, optims_state, prefixed, read_state,
                          require, set_torch_gen_state, unprefixed, write_state)
 from .config import DOMAINS, TASKS, DataConfig, check_config, get_config
 from .errors import ConfigError
@@ -241,9 +240,7 @@ def collect(domain: str,             # 'walker' | 'cheetah' | 'quadruped' | 'poi
         raise ConfigError(f"collect: argument 'steps' is {steps:,}: {n_episodes:,} episodes and their cache need about "
                           f"{need / 2**30:,.1f} GiB, but {free / 2**30:,.1f} GiB are free under {out}")
     buf = out / "buffer"; buf.mkdir(parents=True, exist_ok=True)
-    lock = open(out / ".lock", "w")                                   # one collector per folder (released on return)
-    try: fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError: raise ConfigError(f"{out}: another process is collecting into this folder") from None
+    lock = hold_folder(out, "another process is collecting into this folder", ConfigError)   # one collector per folder (released on return)
     clean_temp(out, ("buffer",))                                      # what a killed collection left half-written
     info = {"domain": domain, "algo": algo, "task": task, "task_id": f"{domain}_{task}", "seed": seed,
             "episode_len": T, "explorer": asdict(cfg) if algo == "rnd" else None}

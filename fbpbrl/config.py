@@ -18,8 +18,8 @@ from .core import atomic_write_json, read_json
 # %% auto #0
 __all__ = ['TASKS', 'ALL_TASKS', 'DOMAINS', 'PAPER_DOMAIN', 'PRESETS', 'RULES', 'EVAL_SEED_OFFSETS', 'DataConfig', 'FBConfig',
            'PrefConfig', 'CPTSConfig', 'PGFTConfig', 'BTConfig', 'EvalConfig', 'Config', 'default_preset',
-           'config_from_dict', 'config_to_dict', 'check_config', 'set_field', 'get_config', 'eval_seed', 'Layout',
-           'save_config', 'load_config']
+           'config_from_dict', 'config_to_dict', 'check_config', 'set_field', 'get_config', 'eval_seed', 'check_task',
+           'Layout', 'save_config', 'load_config']
 
 # %% ../nbs/01_config.ipynb #e98e6ed9
 TASKS: dict[str, tuple[str, ...]] = {
@@ -334,6 +334,11 @@ def eval_seed(seed: int,    # the run's seed
     "The seed of one kind of evaluation draw for a run seeded with `seed`."
     if purpose not in EVAL_SEED_OFFSETS: raise ConfigError(f"unknown evaluation purpose {purpose!r}; choose one of {sorted(EVAL_SEED_OFFSETS)}")
     return seed + EVAL_SEED_OFFSETS[purpose]
+
+def check_task(task_id) -> str:
+    "`task_id` if it is one of the paper's 16 tasks, else a `ConfigError` naming it."
+    if task_id not in ALL_TASKS: raise ConfigError(f"task {task_id!r} is not one of the paper tasks ({', '.join(ALL_TASKS)})")
+    return task_id
 
 @dataclass(frozen=True)
 class Layout:

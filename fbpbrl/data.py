@@ -19,7 +19,7 @@ import torch
 from tqdm.auto import tqdm
 
 from .core import atomic_write_bytes, atomic_write_json, read_json
-from .config import ALL_TASKS, DOMAINS
+from .config import DOMAINS, check_task
 from .envs import relabel, split_task
 from .envs import obs_dim as domain_obs_dim
 
@@ -381,7 +381,7 @@ class Dataset:
                    ) -> np.ndarray:
         "Reward of every transition for `task_id` (n_transitions,), relabelled from physics once and cached."
         domain, _ = split_task(task_id)
-        if task_id not in ALL_TASKS: raise ConfigError(f"task {task_id!r} is not one of the paper tasks ({', '.join(ALL_TASKS)})")
+        check_task(task_id)
         if self.domain is not None and domain != self.domain:
             raise ConfigError(f"task {task_id!r} is a {domain} task but the dataset {self.path} is {self.domain}")
         path, side = self.path / f"reward_{task_id}.npy", self.path / f"reward_{task_id}.json"

@@ -32,8 +32,8 @@ from .losses import hb_estimate, project_sphere
 # %% auto #0
 __all__ = ['BATCH_KEYS', 'CKPT_FORMAT', 'CKPT_KIND', 'RESUMABLE_FIELDS', 'measure_loss', 'ortho_loss', 'ensemble_uncertainty',
            'actor_loss', 'EnsembleLinear', 'EnsembleLayerNorm', 'BackwardMap', 'ForwardMap', 'Actor', 'init_weights_',
-           'noisy_action', 'FBModel', 'autocast', 'FBAgent', 'save_checkpoint', 'Checkpoint', 'load_model',
-           'load_checkpoint', 'InMemoryTransitions', 'pretrain']
+           'noisy_action', 'FBModel', 'autocast', 'FBAgent', 'save_checkpoint', 'Checkpoint', 'fb_differences',
+           'load_model', 'load_checkpoint', 'InMemoryTransitions', 'pretrain']
 
 # %% ../nbs/10_fb.ipynb #b995e22d
 def _offdiag_mean_sq(x: torch.Tensor) -> torch.Tensor:
@@ -445,12 +445,14 @@ def _load_module(module: nn.Module, tensors: dict, prefix: str, fname):
     with torch.no_grad():
         for k, v in sd.items(): v.copy_(got[k])
 
+def fb_differences(saved: Config, cfg: Config) -> list[str]:
+    "The `fb` fields (step counts aside: `RESUMABLE_FIELDS`) in which two configs differ, as 'fb.x: checkpoint a vs b'."
+    return [f"fb.{f_.name}: checkpoint {getattr(saved.fb, f_.name)!r} vs {getattr(cfg.fb, f_.name)!r}"
+            for f_ in dataclasses.fields(FBConfig) if f_.name not in RESUMABLE_FIELDS and getattr(saved.fb, f_.name) != getattr(cfg.fb, f_.name)]
+
 def _check_cfg(saved: Config, cfg: Config, path):
     diffs = [f"{k}: checkpoint {getattr(saved, k)!r} vs {getattr(cfg, k)!r}" for k in ("domain", "seed") if getattr(saved, k) != getattr(cfg, k)]
-    for f_ in dataclasses.fields(FBConfig):
-        if f_.name in RESUMABLE_FIELDS: continue
-        a, b = getattr(saved.fb, f_.name), getattr(cfg.fb, f_.name)
-        if a != b: diffs.append(f"fb.{f_.name}: checkpoint {a!r} vs {b!r}")
+    diffs += fb_differences(saved, cfg)
     if diffs: raise ConfigError(f"{path}: checkpoint does not match the config ({'; '.join(diffs)})")
 
 _CKPT_FILES = ("config.json", "weights.safetensors", "optim.safetensors", "optim.json", "rng.safetensors")

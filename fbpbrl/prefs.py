@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .core import atomic_write_bytes, rng
-from .config import DOMAINS, PrefConfig, check_config
+from .config import DOMAINS, PrefConfig, check_config, check_task
 from .errors import ConfigError, DataError
 from .data import check_segments, segment_returns
 
@@ -271,10 +271,12 @@ def scripted_preferences(dataset,                 # has n_transitions, n_episode
                          k: int | None = None,    # segment length (None: cfg.segment_len for pbrl, 25 for zeroshot)
                          noise: float | None = None, # δ, label-corruption probability (None: cfg.noise)
                          seed: int = 0,           # controls segments, coin tosses and noise
+                         progress: bool = True,   # progress bar while relabelling (datasets whose rewards_for has one)
                         ) -> PreferenceSet:
     "Label random segment pairs of `dataset` with the scripted teacher of the paper."
     check_config(cfg, "scripted_preferences: cfg")
     domain_of(task_id)                                                   # a known domain, or a clear error
+    check_task(task_id)
     protocol = protocol if protocol is not None else cfg.protocol
     n_pairs = n_pairs if n_pairs is not None else cfg.n_pairs
     noise = noise if noise is not None else cfg.noise
@@ -303,7 +305,8 @@ def scripted_preferences(dataset,                 # has n_transitions, n_episode
         i = g.integers(pool_segments, size=n_pairs)
         j = (i + g.integers(1, pool_segments, size=n_pairs)) % pool_segments   # a different pool member
         starts1, starts2 = pool[i], pool[j]
-    rewards = np.asarray(dataset.rewards_for(task_id))
+    bar = {"progress": progress} if "progress" in inspect.signature(dataset.rewards_for).parameters else {}
+    rewards = np.asarray(dataset.rewards_for(task_id, **bar))          # after every check: relabelling is the slow part
     r_bar = float(rewards.mean(dtype=np.float64))
     R1, R2 = segment_returns(dataset, np.stack([starts1, starts2]), k, rewards)
     clean = teacher_labels(R1, R2, tie_eps * k * r_bar, rng(seed, "prefs", task_id, protocol, "ties"))
@@ -354,13 +357,8 @@ def make_preferences(data_dir,                    # dataset cache folder, ExORL 
     "Build the scripted preference set of a task on a dataset and save it; returns the file's path."
     protocol = protocol if protocol is not None else cfg.protocol
     noise = noise if noise is not None else cfg.noise
-    check_config(cfg, "make_preferences: cfg")                     # bad arguments fail before the (slow) relabelling
-    if not 0 <= noise <= 1: raise ConfigError(f"make_preferences: argument 'noise' must be in [0, 1], got {noise}")
-    if protocol not in ("pbrl", "zeroshot"): raise ConfigError(f"make_preferences: argument 'protocol' must be 'pbrl' or 'zeroshot', got {protocol!r}")
     ds = open_dataset(data_dir, progress)
-    sig = inspect.signature(ds.rewards_for).parameters
-    if "progress" in sig: ds.rewards_for(task_id, progress=progress)   # relabel (and cache) with a progress bar first
-    prefs = scripted_preferences(ds, task_id, cfg, protocol=protocol, n_pairs=n_pairs, k=k, noise=noise, seed=seed)
+    prefs = scripted_preferences(ds, task_id, cfg, protocol=protocol, n_pairs=n_pairs, k=k, noise=noise, seed=seed, progress=progress)
     if out is None:
         root = getattr(ds, "path", None) or (data_dir if not hasattr(data_dir, "rewards_for") else None)
         if root is None: raise ConfigError("make_preferences: argument 'out' is needed when the dataset has no folder")

@@ -27,10 +27,10 @@ from .core import atomic_write_bytes, atomic_write_json, atomic_write_text, read
 from .config import Config, check_config, load_config, save_config
 
 # %% auto #0
-__all__ = ['STATE_FORMAT', 'sha256', 'manifest_digest', 'write_state', 'State', 'read_manifest', 'read_verified', 'read_state',
-           'require', 'optim_state', 'load_optim_state', 'prefixed', 'unprefixed', 'optims_state', 'load_optims_state',
-           'np_rng_state', 'np_rng_from_state', 'set_torch_gen_state', 'CsvLog', 'latest_checkpoint', 'with_last_good',
-           'clean_temp', 'first_nonfinite', 'Run']
+__all__ = ['STATE_FORMAT', 'sha256', 'manifest_digest', 'first_nonfinite', 'write_state', 'State', 'read_manifest',
+           'read_verified', 'read_state', 'require', 'optim_state', 'load_optim_state', 'prefixed', 'unprefixed',
+           'optims_state', 'load_optims_state', 'np_rng_state', 'np_rng_from_state', 'set_torch_gen_state', 'CsvLog',
+           'latest_checkpoint', 'with_last_good', 'hold_folder', 'clean_temp', 'Run']
 
 # %% ../nbs/02_runs.ipynb #079d1986
 # the error types of runs and checkpoints live in `fbpbrl.errors`; they are importable from here too
@@ -46,6 +46,14 @@ def manifest_digest(manifest: dict) -> str:
     body = {k: v for k, v in manifest.items() if k != "manifest_sha256"}
     return sha256(_json.dumps(body, sort_keys=True, separators=(",", ":"), allow_nan=False).encode())
 
+def first_nonfinite(named: dict) -> str | None:
+    "The name of the first floating-point tensor (or module parameter / buffer) in `named` holding NaN/inf, else None."
+    for name, obj in named.items():
+        items = ([(f"{name}.{k}", t) for k, t in obj.state_dict().items()] if isinstance(obj, torch.nn.Module) else [(name, obj)])
+        for k, t in items:
+            if torch.is_tensor(t) and t.is_floating_point() and not torch.isfinite(t).all(): return k
+    return None
+
 def write_state(path,                          # folder to create (replaced atomically if it exists)
                 tensors: dict,                 # {file stem: {name: Tensor}} → <stem>.safetensors
                 meta: dict,                    # JSON-able user metadata, kept in the manifest
@@ -56,10 +64,9 @@ def write_state(path,                          # folder to create (replaced atom
                ) -> Path:
     "Write a verified state folder atomically; refuses NaN/inf in a floating-point tensor (`NonFiniteState`)."
     path = Path(path)
-    for stem, ts in tensors.items():                    # a state that cannot be resumed must never become the last good one
-        for k, v in ts.items():
-            if v.is_floating_point() and not torch.isfinite(v).all():
-                raise NonFiniteState(f"{path}: tensor '{stem}.{k}' holds NaN or inf; refusing to write this state", f"{stem}.{k}")
+    bad = first_nonfinite({f"{stem}.{k}": v for stem, ts in tensors.items() for k, v in ts.items()})
+    if bad is not None:                                 # a state that cannot be resumed must never become the last good one
+        raise NonFiniteState(f"{path}: tensor '{bad}' holds NaN or inf; refusing to write this state", bad)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.parent / f".{path.name}.tmp-{os.getpid()}-{time.monotonic_ns()}"
     tmp.mkdir()
@@ -162,7 +169,7 @@ def read_state(path,                     # a folder written by `write_state`
         if ext == "safetensors":
             try: tensors[stem] = st_load(data)
             except (SafetensorError, ValueError, RuntimeError) as e: raise CheckpointError(f"{path / name}: not a valid safetensors file ({e})") from None
-            bad = next((k for k, v in tensors[stem].items() if v.is_floating_point() and not torch.isfinite(v).all()), None)
+            bad = first_nonfinite(tensors[stem])
             if bad is not None: raise NonFiniteState(f"{path / name}: tensor '{bad}' holds NaN or inf", f"{stem}.{bad}")
         elif name == "config.json": config = load_config(path / name)
         elif ext == "json":
@@ -304,6 +311,16 @@ def _temp_names(folder: Path):
     if not folder.is_dir(): return []
     return [p for p in folder.iterdir() if p.name.startswith(".") and (p.name.endswith(".tmp") or ".tmp-" in p.name or ".old-" in p.name)]
 
+def hold_folder(folder: Path,               # the folder to hold (it must exist)
+                busy: str,                  # the error's text when another process holds it
+                error: type = CheckpointError,
+               ):
+    "An exclusive flock on `folder/.lock` (kept while the returned file is open; the kernel drops it if the process dies)."
+    lock = open(Path(folder) / ".lock", "w")
+    try: fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError: lock.close(); raise error(f"{folder}: {busy}") from None
+    return lock
+
 def clean_temp(out_dir, subfolders=("checkpoints",)) -> int:
     "Remove what killed writers left in a folder and its `subfolders` (call only while holding the folder); returns how many."
     out_dir = Path(out_dir); gone = 0
@@ -311,14 +328,6 @@ def clean_temp(out_dir, subfolders=("checkpoints",)) -> int:
         for p in _temp_names(folder):
             shutil.rmtree(p, ignore_errors=True) if p.is_dir() else p.unlink(missing_ok=True); gone += 1
     return gone
-
-def first_nonfinite(named: dict) -> str | None:
-    "The name of the first floating-point tensor (or module parameter / buffer) in `named` holding NaN/inf, else None."
-    for name, obj in named.items():
-        items = ([(f"{name}.{k}", t) for k, t in obj.state_dict().items()] if isinstance(obj, torch.nn.Module) else [(name, obj)])
-        for k, t in items:
-            if torch.is_tensor(t) and t.is_floating_point() and not torch.isfinite(t).all(): return k
-    return None
 
 class Run:
     "A resumable run folder: the resume check, config.json, train/eval logs, checkpoints and the loop's bar and NaN report."
@@ -340,9 +349,7 @@ class Run:
     def open(self, start: int):
         "Create the folder, save config.json, and open train.csv / eval.csv keeping rows up to `start`."
         self.out_dir.mkdir(parents=True, exist_ok=True)
-        self._lock = open(self.out_dir / ".lock", "w")                  # one process per run folder, released at exit
-        try: fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError: raise CheckpointError(f"{self.out_dir}: another process is training in this folder") from None
+        self._lock = hold_folder(self.out_dir, "another process is training in this folder")   # released at exit
         clean_temp(self.out_dir)                                       # what a killed run left half-written
         save_config(self.cfg, self.out_dir / "config.json")
         self.train_log = CsvLog(self.out_dir / "train.csv", keep_until=start if start else None)

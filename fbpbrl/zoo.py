@@ -5,7 +5,6 @@
 # %% ../nbs/10a_zoo.ipynb #09c1a009
 from __future__ import annotations
 
-import dataclasses
 import os
 import time
 from pathlib import Path
@@ -17,7 +16,7 @@ from .core import repo_root, rng
 from .config import Config, load_config
 from .errors import CheckpointError, ConfigError
 from .runs import Run, latest_checkpoint, read_manifest, read_state, write_state
-from .fb import CKPT_KIND, RESUMABLE_FIELDS, FBAgent, FBModel, _load_module, save_checkpoint
+from .fb import CKPT_KIND, FBAgent, FBModel, _load_module, fb_differences, save_checkpoint
 
 # %% auto #0
 __all__ = ['ZOO_KIND', 'DTYPES', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo', 'origin', 'use_zoo']
@@ -48,8 +47,7 @@ def export_zoo(ckpt,                      # an FB checkpoint folder (`fb.save_ch
 # %% ../nbs/10a_zoo.ipynb #15dc074c
 def fits(saved: Config, cfg: Config) -> bool:
     "Same domain and every `fb` field equal except the step counts."
-    return saved.domain == cfg.domain and all(getattr(saved.fb, f.name) == getattr(cfg.fb, f.name)
-                                              for f in dataclasses.fields(saved.fb) if f.name not in RESUMABLE_FIELDS)
+    return saved.domain == cfg.domain and not fb_differences(saved, cfg)
 
 def find_zoo(cfg: Config,            # the run that would pre-train
              fingerprint: str,       # its dataset's fingerprint
