@@ -15,6 +15,7 @@ TORCH_SRC := $(if $(TORCH_WHEEL),$(TORCH_WHEEL),torch==2.13.0 --index-url https:
 PRESET ?= quick
 SEEDS ?= 0
 SUITE ?= main
+DOMAINS ?=
 VARIANTS ?=
 FROM_SCRATCH ?=
 CORES ?= 2
@@ -42,8 +43,9 @@ test: install
 # snakemake works here). More seeds and the PG-FT variants: make reproduce SEEDS="0 1 2" VARIANTS=1
 # A dry run: make reproduce ARGS=--dry-run; everything again: make reproduce ARGS=--forceall
 # Pre-train FB even where zoo/ has a model for the data: make reproduce FROM_SCRATCH=1
+# Every table and figure (hours; resumable, in pieces): make reproduce SUITE=full [DOMAINS=walker] [SEEDS="0 1 2"]
 reproduce: $(VENV)/.installed-run
-	$(BIN)/fbpbrl reproduce --preset $(PRESET) --seeds $(SEEDS) --suite $(SUITE) --cores $(CORES) \
+	$(BIN)/fbpbrl reproduce --preset $(PRESET) --seeds $(SEEDS) --suite $(SUITE) --cores $(CORES) $(if $(DOMAINS),--domains $(DOMAINS)) \
 	  $(if $(filter 1 true yes,$(VARIANTS)),--variants) $(if $(filter 1 true yes,$(FROM_SCRATCH)),--from-scratch) -- $(ARGS)
 
 export: install

@@ -7,10 +7,12 @@
 #
 # Targets: all (default, the main job); curves (FB learning curves, 24_fb_curves: hours on a CPU, see below);
 #          baselines (every baseline of BASELINES on the suite's tasks and seeds, 25_baselines, and Table 1 with them)
+#          zeroshot (22_task under the zero-shot protocol, Table 2); sweeps (22_task along the axes of SWEEPS: the ablations)
 # Config values (--config key=value):
 #   preset    smoke | quick | paper (default quick)
 #   seeds     seeds of the per-seed stages: 0, "0,1,2" or "0 1 2" (default 0)
 #   variants  true: also the PG-FT variants of 23_variants (dot form, margin, FB-BT-FT) on the suite's variant domains
+#             (default: the suite's `variants`: false for main, true for full)
 #   suite     which tasks: "main" (default; point-mass maze and walker, 8 of the paper's 16 tasks). A "full" suite
 #             (all four domains) goes into SUITES below.
 #   domains   a subset of the suite's domains, e.g. domains=pointmass (default: all of them)
@@ -56,7 +58,11 @@ SUITES = {
     # for three of its four tasks), so the maze uses the cheap 'sticky' random explorer. The maze's unrewarded rooms
     # carry no signal for the variant comparison, so variants run on walker only.
     "main": dict(domains=("pointmass", "walker"), algo={"pointmass": "sticky", "walker": "rnd"}, variant_domains=("walker",)),
-    # "full": dict(domains=DOMAINS, algo={...}, variant_domains=(...), baselines=True),   # later: all 16 tasks of the paper
+    # every table and figure of the paper at the preset's scale: all 16 tasks, the PG-FT variants where the paper has
+    # them, the baselines, the zero-shot protocol (Table 2) and the ablation sweeps (SWEEPS below). Hours on 2 cores;
+    # it resumes, and runs in pieces with `domains=` (e.g. `make reproduce SUITE=full DOMAINS=walker`).
+    "full": dict(domains=DOMAINS, algo={"pointmass": "sticky", "walker": "rnd", "cheetah": "rnd", "quadruped": "rnd"},
+                 variant_domains=("walker", "cheetah", "quadruped"), variants=True, baselines=True, zeroshot=True, sweeps=True),
 }
 
 def _seeds(v):
@@ -79,13 +85,13 @@ if PRESET not in PRESETS: raise ValueError(f"config preset={PRESET!r}: expected 
 SUITE = str(config.get("suite", "main"))
 if SUITE not in SUITES: raise ValueError(f"config suite={SUITE!r}: expected one of {sorted(SUITES)}")
 SEEDS = _seeds(config.get("seeds", 0))
-VARIANTS = _bool(config.get("variants", False))
 FROM_SCRATCH = _bool(config.get("from_scratch", False), "from_scratch")   # pre-train even where zoo/ has a model for the data
 PAPER = PRESET == "paper"
 THREADS = int(config.get("threads", 8 if PAPER else 1))
 if THREADS < 1: raise ValueError(f"config threads={THREADS}: expected a positive integer")
 GPU = 1 if PAPER else 0          # pre-training and the per-task stages use the GPU on the paper preset
 S = SUITES[SUITE]
+VARIANTS = _bool(config.get("variants", S.get("variants", False)))   # the suite's default: full runs them
 DOMS = tuple(S["domains"])
 if config.get("domains"):     # a subset of the suite's domains, e.g. domains=pointmass (the notebook's end-to-end test)
     DOMS = tuple(d for d in re.split(r"[,\s]+", str(config["domains"]).strip()) if d)
@@ -194,7 +200,9 @@ rule all:
         [f"results/data_{d}_s{s}.json" for s in SEEDS for d in DOMS],
         [f"results/fb_{d}_s{s}.json" for s in SEEDS for d in DOMS],
         task_jsons(), variant_jsons(), table_baselines(),
-        "results/table_main.md", "results/table_main.csv"
+        "results/table_main.md", "results/table_main.csv",
+        lambda w: suite_extras(),  # the zero-shot protocol, the sweeps, the query study and Table 3, on suites that have them (below)
+        "results/executed/ablations.ipynb", "results/executed/diagnostics.ipynb", "results/executed/index.ipynb"
 
 def _all_cores():
     "--cores (the whole machine for a timing benchmark); THREADS where no --cores is given (--dag, cluster executors)."
@@ -269,6 +277,161 @@ rule variants:
     resources: gpu=GPU
     params: pm=pm(variant_params)
     shell: RUN_T
+
+# ---------------------------------------------------------------- the zero-shot protocol and the ablation sweeps
+# Both run 22_task under another setting and a tag: their preferences and PG-FT runs go to
+# runs/tasks/<task>_<preset>_s<seed>/<tag>/, their results to results/<tag>_<task>_s<seed>.json, on the main job's
+# data and pre-trained FB. They join `all` where the suite has zeroshot=True / sweeps=True (SUITES["full"]); the
+# targets `zeroshot` and `sweeps` ask for them on any suite (rules zeroshot_task and sweep make them). Table 1 (rule
+# results) does not wait for them. On the smoke preset: the first task of each domain, the first value of each axis.
+#   zeroshot: the zero-shot protocol (Table 2): pairs from a pool of prefs.pool_segments segments of 25 steps
+#   sweeps:   one axis at a time away from the main setting (whose value is given in the comments)
+SWEEPS = {   # axis: the protocol, 22_task's parameter, the values (as they appear in file names), and where (domains or tasks)
+    "pairs":   dict(protocol="zeroshot", param="n_pairs", values=("200", "500", "1000"),      # Fig. 5a, walker robustness (2000: rule zeroshot)
+                    where=("quadruped", "walker")),
+    "noise":   dict(protocol="pbrl", param="noise", values=("0.05", "0.1", "0.2"),            # Fig. 5b, walker robustness, quadruped noise (0: main)
+                    where=("quadruped", "walker")),
+    "alpha":   dict(protocol="pbrl", param="alpha", values=("10", "1000"),                    # Fig. 5c, Table alpha (100: main)
+                    where=("walker", "quadruped_walk")),
+    "lambda":  dict(protocol="pbrl", param="ortho", values=("0.3", "3"),                      # Table lambda (1: main)
+                    where=("walker_walk", "quadruped_walk")),
+    "segment": dict(protocol="pbrl", param="segment_len", values=("25", "50", "100"),         # Table segment size (200: main)
+                    where=("walker",)),
+}
+SWEEP_INT = {"n_pairs", "segment_len"}       # the parameters that are counts (the others are floats)
+SWEEP_METHODS, ZEROSHOT_METHODS = "ours_t,ours_ft", "fb_gt,ours_t,ours_ft"
+
+ALL_IDS = {f"{d}_{t}": (d, t) for d in TASKS for t in TASKS[d]}
+
+def _where(where):
+    "(domain, task) of the entries of `where` (a domain: all its tasks; 'domain_task': that task) on the suite's DOMS."
+    out = []
+    for w in where:
+        if w in TASKS: ids = [(w, t) for t in TASKS[w]]
+        elif w in ALL_IDS: ids = [ALL_IDS[w]]
+        else: raise ValueError(f"Snakefile SWEEPS: {w!r} is neither a domain nor a task")
+        out += [(d, t) for d, t in ids if d in DOMS]
+    return out
+
+def _first_per_domain(ids): return [(d, t) for i, (d, t) in enumerate(ids) if d not in [e[0] for e in ids[:i]]]
+
+def zeroshot_jsons():
+    ids = _first_per_domain(TASK_IDS) if SMALL else TASK_IDS        # smoke: the first task of each domain
+    return [f"results/zeroshot_{d}_{t}_s{s}.json" for s in SEEDS for d, t in ids]
+
+def sweep_jsons():
+    out = []
+    for axis, a in SWEEPS.items():
+        values, ids = a["values"], _where(a["where"])
+        if SMALL: values, ids = values[:1], _first_per_domain(ids)  # smoke: one value per axis, first task of each domain
+        out += [f"results/sweep_{a['protocol']}_{axis}-{v}_{d}_{t}_s{s}.json" for s in SEEDS for v in values for d, t in ids]
+    return out
+
+def zeroshot_params(w):
+    return {**task_params(w), "tsne": False, "protocol": "zeroshot", "methods": ZEROSHOT_METHODS, "tag": "zeroshot"}
+
+def sweep_params(w):
+    param = SWEEPS[w.axis]["param"]
+    value = int(w.value) if param in SWEEP_INT else float(w.value)
+    return {**task_params(w), "tsne": False, "protocol": w.protocol, "methods": SWEEP_METHODS,
+            "tag": f"sweep_{w.protocol}_{w.axis}-{w.value}", param: value}
+
+rule zeroshot_task:
+    input: code_deps("22_task.ipynb"), "results/fb_{domain}_s{seed}.json", nb="nbs/22_task.ipynb"
+    output: json="results/zeroshot_{domain}_{task}_s{seed}.json", nb="results/executed/zeroshot_{domain}_{task}_s{seed}.ipynb"
+    log: "results/logs/zeroshot_{domain}_{task}_s{seed}.log"
+    threads: THREADS
+    resources: gpu=GPU
+    params: pm=pm(zeroshot_params)
+    shell: RUN_T
+
+rule sweep:
+    input: code_deps("22_task.ipynb"), "results/fb_{domain}_s{seed}.json", nb="nbs/22_task.ipynb"
+    output: json="results/sweep_{protocol}_{axis}-{value}_{domain}_{task}_s{seed}.json",
+            nb="results/executed/sweep_{protocol}_{axis}-{value}_{domain}_{task}_s{seed}.ipynb"
+    wildcard_constraints: protocol="pbrl|zeroshot", axis="|".join(SWEEPS), value=r"\d+(\.\d+)?"
+    log: "results/logs/sweep_{protocol}_{axis}-{value}_{domain}_{task}_s{seed}.log"
+    threads: THREADS
+    resources: gpu=GPU
+    params: pm=pm(sweep_params)
+    shell: RUN_T
+
+# ---------------------------------------------------------------- label-efficient queries and human preferences
+# 26_queries: Ours-T on pairs chosen at random, by OPRL's ensemble disagreement and by the FB-native log det design,
+# at several label budgets, on the main job's data and FB. 27_human: Table 3 (Adroit pen, MetaWorld button press) on
+# the human label files, or a "needs data" record naming the files it expects when they are absent.
+QUERY_TASKS = ("walker_walk", "quadruped_walk", "pointmass_reach_top_left")
+QUERY_BUDGETS = "20,50" if SMALL else "200,500,1000,2000"
+HUMAN_TASKS = ("pen_human", "pen_cloned", "button_press_topdown")
+
+def query_jsons():
+    return [f"results/queries_{ALL_IDS[t][0]}_{ALL_IDS[t][1]}_s{s}.json" for s in SEEDS for t in QUERY_TASKS if ALL_IDS[t][0] in DOMS]
+
+def human_jsons(): return [f"results/human_{t}_s{s}.json" for s in SEEDS for t in HUMAN_TASKS]
+
+rule queries:
+    input: code_deps("26_queries.ipynb"), "results/fb_{domain}_s{seed}.json", nb="nbs/26_queries.ipynb"
+    output: json="results/queries_{domain}_{task}_s{seed}.json", nb="results/executed/queries_{domain}_{task}_s{seed}.ipynb"
+    log: "results/logs/queries_{domain}_{task}_s{seed}.log"
+    threads: THREADS
+    resources: gpu=GPU
+    params: pm=pm(lambda w: {"task_id": f"{w.domain}_{w.task}", "algo": algo(w.domain), "preset": PRESET, "seed": int(w.seed), "budgets": QUERY_BUDGETS})
+    shell: RUN_T
+
+rule human:
+    input: code_deps("27_human.ipynb"), nb="nbs/27_human.ipynb"
+    output: json="results/human_{htask}_s{seed}.json", nb="results/executed/human_{htask}_s{seed}.ipynb"
+    wildcard_constraints: htask="|".join(HUMAN_TASKS)
+    log: "results/logs/human_{htask}_s{seed}.log"
+    threads: THREADS
+    resources: gpu=GPU
+    params: pm=pm(lambda w: {"task": w.htask, "preset": PRESET, "seed": int(w.seed)})
+    shell: RUN
+
+def suite_extras():
+    "What `all` adds on a suite with zeroshot / sweeps / baselines (read when the DAG is built: rule all is above)."
+    return ((zeroshot_jsons() if S.get("zeroshot") else []) + (sweep_jsons() if S.get("sweeps") else [])
+            + (query_jsons() + human_jsons() if S.get("sweeps") else []))
+
+# ---------------------------------------------------------------- the other tables and figures, and their index
+# 31_ablations (Table 2, the sweeps' tables and Fig. 5, margin vs SimCLR, Table 4, Table 3, the query figure) and
+# 32_diagnostics (realizability, H_B, over-optimisation, point-mass diagnostics, learning curves, wall-clock, compute
+# time) read whatever results/ holds and print "not yet" for the rest; 33_index lists every table and figure of the
+# paper with the file that regenerates it (figures/README.md). They wait for what this suite produces.
+FIG_PARAMS = papermill_args({"preset": PRESET, "seeds": ",".join(map(str, SEEDS))})
+def suite_results(): return task_jsons() + variant_jsons() + table_baselines() + suite_extras()
+
+rule ablations:
+    input: code_deps("31_ablations.ipynb"), "nbs/paper_tables.csv", suite_results(), nb="nbs/31_ablations.ipynb"
+    output: nb="results/executed/ablations.ipynb"
+    log: "results/logs/ablations.log"
+    threads: THREADS
+    params: pm=FIG_PARAMS
+    shell: RUN
+
+rule diagnostics:
+    input: code_deps("32_diagnostics.ipynb"), "nbs/paper_tables.csv", suite_results(),
+           [f"results/fb_{d}_s{s}.json" for s in SEEDS for d in DOMS], nb="nbs/32_diagnostics.ipynb"
+    output: nb="results/executed/diagnostics.ipynb"
+    log: "results/logs/diagnostics.log"
+    threads: THREADS
+    params: pm=FIG_PARAMS
+    shell: RUN
+
+rule index:
+    input: code_deps("33_index.ipynb"), "results/executed/results.ipynb", "results/executed/ablations.ipynb",
+           "results/executed/diagnostics.ipynb", nb="nbs/33_index.ipynb"
+    output: nb="results/executed/index.ipynb"
+    log: "results/logs/index.log"
+    threads: THREADS
+    params: pm=""
+    shell: RUN
+
+rule zeroshot:
+    input: zeroshot_jsons()
+
+rule sweeps:
+    input: sweep_jsons()
 
 # ---------------------------------------------------------------- baselines (not part of the main job)
 # `fbpbrl reproduce -- baselines`: each baseline on each task and seed of the suite (25_baselines), on the dataset

@@ -5,7 +5,9 @@
 # %% ../nbs/12_bt.ipynb #dca46218
 from __future__ import annotations
 
+import dataclasses
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -16,17 +18,21 @@ from tqdm.auto import tqdm
 
 from .core import rng, torch_generator
 from .runs import CheckpointError, prefixed, read_state, require, write_state
-from .config import BTConfig
+from .config import BTConfig, _ge, _one_of
 from .data import segment_rows, transition_rows
-from .errors import ConfigError
+from .errors import ConfigError, NonFiniteError
 from .prefs import check_starts
 from .losses import logistic_pref_loss
 
+
 # %% auto #0
-__all__ = ['INPUTS', 'RewardEnsemble', 'transition_inputs', 'train_bt_reward', 'fb_bt_t']
+__all__ = ['INPUTS', 'ARCHS', 'BT_ARCH_RULES', 'RewardEnsemble', 'transition_inputs', 'BTEnsembleConfig', 'bt_ensemble_config',
+           'TransformerRewardEnsemble', 'segment_rewards', 'transition_rewards', 'require_finite_rewards',
+           'relabel_all', 'make_reward_ensemble', 'train_bt_reward', 'fb_bt_t']
 
 # %% ../nbs/12_bt.ipynb #eda29ba9
 INPUTS = ("obs_action", "next_obs")
+ARCHS = ("mlp", "transformer")       # the reward network: the MLP below, or `TransformerRewardEnsemble`
 
 class RewardEnsemble(nn.Module):
     "M independent MLP reward models r̂_m ∈ (−1, 1) of a transition's (s, a) (action_dim > 0) or of its next state s′ (action_dim 0)."
@@ -43,6 +49,7 @@ class RewardEnsemble(nn.Module):
             self.b.append(nn.Parameter((torch.rand(members, 1, o, generator=g) * 2 - 1) * bound))
         self.members, self.obs_dim, self.action_dim = members, obs_dim, action_dim
 
+    arch = "mlp"
     @property
     def inputs(self) -> str: return "obs_action" if self.action_dim else "next_obs"
 
@@ -72,17 +79,21 @@ class RewardEnsemble(nn.Module):
 
     @classmethod
     def load(cls, path) -> "RewardEnsemble":
-        "A reward ensemble saved by `save` (one saved before `action_dim` existed scores s′); a missing or malformed state gets one error naming its file."
+        "A reward ensemble saved by `save`, MLP or transformer (one saved before `action_dim` existed scores s′); a missing or malformed state gets one error naming its file."
         path = Path(path)
         if not path.exists(): raise FileNotFoundError(f"{path}: no BT reward model here")
         if not path.is_dir():
             raise CheckpointError(f"{path}: not a BT reward model saved by RewardEnsemble.save (a state folder; a single file is the old format)")
         st = read_state(path, kind="bt-reward", need=("weights.safetensors",))
-        shape = {k: int(require(st.meta, k, f"{path / 'state.json'}: field 'meta'")) for k in cls._SHAPE}
-        m = cls(**shape, action_dim=int(st.meta.get("action_dim", 0)))
+        arch = st.meta.get("arch", "mlp")                                  # saved before `arch` existed: an MLP
+        if arch not in ARCHS: raise CheckpointError(f"{path / 'state.json'}: field 'meta.arch' is {arch!r}; expected one of {ARCHS}")
+        keys = cls._SHAPE + (("action_dim", "heads", "context", "seed") if arch == "transformer" else ())
+        shape = {k: int(require(st.meta, k, f"{path / 'state.json'}: field 'meta'")) for k in keys}
+        if arch == "transformer": m = TransformerRewardEnsemble(**shape, dropout=float(require(st.meta, "dropout", f"{path / 'state.json'}: field 'meta'")))
+        else: m = cls(**shape, action_dim=int(st.meta.get("action_dim", 0)))
         try: m.load_state_dict(st.tensors["weights"])
-        except RuntimeError as e: raise CheckpointError(f"{path / 'weights.safetensors'}: does not fit a RewardEnsemble ({str(e)[:120]})") from None
-        return m
+        except RuntimeError as e: raise CheckpointError(f"{path / 'weights.safetensors'}: does not fit a {type(m).__name__} ({str(e)[:120]})") from None
+        return m.eval() if arch == "transformer" else m
 
 def transition_inputs(dataset,          # .observation, .action (ExORL rows)
                       rows,             # next-state rows of transitions, any shape (see `fbpbrl.data.transition_rows`)
@@ -94,6 +105,197 @@ def transition_inputs(dataset,          # .observation, .action (ExORL rows)
     x = np.concatenate([obs, np.asarray(dataset.action[rows.reshape(-1)])], -1) if action_dim else obs
     return torch.as_tensor(x, dtype=torch.float32).reshape(*rows.shape, -1)
 
+# %% ../nbs/12_bt.ipynb #4cb1d3f9
+@dataclass
+class BTEnsembleConfig(BTConfig):
+    "`BTConfig` plus the reward network's architecture: the MLP (default) or a causal transformer over transition tokens."
+    arch: str = "mlp"                # 'mlp' (FB-BT-T/FT's reward, App. table) or 'transformer' (CLARIFY/OPRL's table: width `hidden`, `layers` blocks)
+    heads: int = 4                   # transformer: attention heads; `hidden` must be a multiple
+    context: int = 16                # transformer: each token attends to itself and the context − 1 transitions before it in its episode
+    dropout: float = 0.0             # transformer: dropout on attention weights and residual branches while training (seeded)
+
+BT_ARCH_RULES = {"bt.arch": _one_of(*ARCHS), "bt.heads": _ge(1), "bt.context": _ge(1),
+                 "bt.dropout": (lambda v: 0 <= v < 1, "in [0, 1)")}
+
+def bt_ensemble_config(bt: BTConfig, **fields) -> BTEnsembleConfig:
+    "A `BTEnsembleConfig` holding every field of `bt` (an MLP unless `fields` say otherwise)."
+    return BTEnsembleConfig(**{**dataclasses.asdict(bt), **fields})
+
+def _uniform(g, bound, *shape): return nn.Parameter((torch.rand(*shape, generator=g) * 2 - 1) * bound)
+
+class TransformerRewardEnsemble(nn.Module):
+    "M independent causal transformers over a window of transition tokens → a reward in (−1, 1) per token."
+    def __init__(self, obs_dim: int, members: int = 3, hidden: int = 256, layers: int = 3, seed: int = 0,
+                 action_dim: int = 0,   # > 0: tokens are (s, a); 0: tokens are next states s′
+                 heads: int = 4,        # attention heads (hidden % heads == 0)
+                 context: int = 16,     # attention band: itself and context − 1 earlier tokens
+                 dropout: float = 0.0,  # training-time dropout, from the model's own generator
+                ):
+        super().__init__()
+        for name, v, lo in (("members", members, 1), ("hidden", hidden, 1), ("layers", layers, 1), ("heads", heads, 1), ("context", context, 1)):
+            if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+                raise ConfigError(f"TransformerRewardEnsemble: field 'bt.{name}' is {v!r}; expected an integer ≥ {lo}")
+        if hidden % heads: raise ConfigError(f"TransformerRewardEnsemble: field 'bt.hidden' is {hidden}; expected a multiple of bt.heads = {heads}")
+        if not 0 <= dropout < 1: raise ConfigError(f"TransformerRewardEnsemble: field 'bt.dropout' is {dropout!r}; expected in [0, 1)")
+        g, M, H, D = torch_generator(seed, "bt-transformer"), members, hidden, obs_dim + action_dim
+        lin = lambda i, o: (_uniform(g, 1 / math.sqrt(i), M, i, o), _uniform(g, 1 / math.sqrt(i), M, 1, o))   # Linear's default init
+        self.W_in, self.b_in = lin(D, H)
+        self.qkv_W, self.qkv_b, self.o_W, self.o_b, self.f1_W, self.f1_b, self.f2_W, self.f2_b = (nn.ParameterList() for _ in range(8))
+        for _ in range(layers):
+            for (W, b), (Wl, bl) in zip((lin(H, 3 * H), lin(H, H), lin(H, 4 * H), lin(4 * H, H)),
+                                        ((self.qkv_W, self.qkv_b), (self.o_W, self.o_b), (self.f1_W, self.f1_b), (self.f2_W, self.f2_b))):
+                Wl.append(W); bl.append(b)
+        self.ln_w = nn.Parameter(torch.ones(2 * layers + 1, M, 1, H)); self.ln_b = nn.Parameter(torch.zeros(2 * layers + 1, M, 1, H))
+        self.rel = nn.Parameter(torch.zeros(layers, M, heads, context))   # attention bias per member, head and offset
+        self.W_out, self.b_out = lin(H, 1)
+        self.members, self.obs_dim, self.action_dim, self.hidden, self.layers = M, obs_dim, action_dim, H, layers
+        self.heads, self.context, self.dropout, self.seed = heads, context, float(dropout), seed
+        self._gen = None
+
+    arch = "transformer"
+    @property
+    def inputs(self) -> str: return "obs_action" if self.action_dim else "next_obs"
+    @property
+    def prefix(self) -> int: "Earlier transitions a reward depends on: layers · (context − 1)."; return self.layers * (self.context - 1)
+
+    def _drop(self, x):
+        if not (self.training and self.dropout > 0): return x
+        if self._gen is None or self._gen.device != x.device: self._gen = torch_generator(self.seed, "bt-dropout", device=x.device)
+        keep = torch.rand(x.shape, generator=self._gen, device=x.device) >= self.dropout
+        return x * keep / (1 - self.dropout)
+
+    def _ln(self, i, x):                                                   # x: M × n × L × H, per-member affine
+        return F.layer_norm(x, x.shape[-1:]) * self.ln_w[i][:, None] + self.ln_b[i][:, None]
+
+    def forward(self, x: torch.Tensor,       # n × L × in (shared) or M × n × L × in tokens of windows, oldest first
+                valid: torch.Tensor | None = None, # n × L or M × n × L bool; False: a pad before the episode start
+               ) -> torch.Tensor:            # M × n × L per-step rewards
+        "Per-token rewards of windows of consecutive transitions."
+        if x.ndim == 3: x = x.expand(self.members, *x.shape)
+        if x.ndim != 4: raise ConfigError(f"TransformerRewardEnsemble: input of shape {tuple(x.shape)}; it reads windows (n × L × in) "
+                                           "of consecutive transitions, not single states: use segment_rewards / transition_rewards")
+        M, n, L, _ = x.shape; H, nh = self.hidden, self.heads; dh = H // nh
+        if valid is None: valid = torch.ones(n, L, dtype=torch.bool, device=x.device)
+        valid = valid.expand(M, n, L) if valid.ndim == 2 else valid
+        off = torch.arange(L, device=x.device)[:, None] - torch.arange(L, device=x.device)[None, :]   # L × L: query − key
+        band = (off >= 0) & (off < self.context)
+        allowed = band & (valid[:, :, None, :] | torch.eye(L, dtype=torch.bool, device=x.device))     # M × n × L × L (a pad sees itself)
+        idx = off.clamp(0, self.context - 1)
+        h = torch.matmul(x, self.W_in[:, None]) + self.b_in[:, None]      # M × n × L × H
+        for l in range(self.layers):
+            q, k, v = (torch.matmul(self._ln(2 * l, h), self.qkv_W[l][:, None]) + self.qkv_b[l][:, None]).split(H, -1)
+            q, k, v = (t.reshape(M, n, L, nh, dh).transpose(2, 3) for t in (q, k, v))       # M × n × heads × L × dh
+            s = q @ k.transpose(-1, -2) / math.sqrt(dh) + self.rel[l][:, :, idx][:, None]    # M × n × heads × L × L
+            p = self._drop(torch.softmax(s.masked_fill(~allowed[:, :, None], float("-inf")), -1))
+            a = (p @ v).transpose(2, 3).reshape(M, n, L, H)
+            h = h + self._drop(torch.matmul(a, self.o_W[l][:, None]) + self.o_b[l][:, None])
+            f = torch.relu(torch.matmul(self._ln(2 * l + 1, h), self.f1_W[l][:, None]) + self.f1_b[l][:, None])
+            h = h + self._drop(torch.matmul(f, self.f2_W[l][:, None]) + self.f2_b[l][:, None])
+        return torch.tanh(torch.matmul(self._ln(2 * self.layers, h), self.W_out[:, None]) + self.b_out[:, None]).squeeze(-1)
+
+    def reward(self, obs, chunk: int = 1 << 15, action=None):
+        raise ConfigError("TransformerRewardEnsemble.reward: a transformer reward needs each transition's episode context; "
+                          "call fbpbrl.bt.transition_rewards(model, dataset, t) instead of scoring bare states")
+
+    def save(self, path) -> Path:
+        "Weights to one verified state folder, like `RewardEnsemble.save`; the architecture goes in its metadata."
+        meta = {"arch": "transformer", "obs_dim": self.obs_dim, "members": self.members, "hidden": self.hidden, "layers": self.layers,
+                "action_dim": self.action_dim, "heads": self.heads, "context": self.context, "dropout": self.dropout, "seed": self.seed}
+        return write_state(path, {"weights": prefixed("", self.state_dict())}, meta, kind="bt-reward")
+
+def _window_inputs(dataset, starts, length: int, prefix: int, action_dim: int):
+    "Tokens (starts.shape × (prefix + length) × in) and validity of windows: `prefix` earlier transitions of the episode, then `length` from each start."
+    starts = np.asarray(starts, dtype=np.int64); T = dataset.episode_len
+    t = starts[..., None] + np.arange(-prefix, length)                     # … × L transition indices
+    first = (starts // T * T)[..., None]                                   # the episode's first transition
+    valid = t >= first
+    rows = transition_rows(np.maximum(t, first), T)                        # pads repeat the first transition (masked)
+    return transition_inputs(dataset, rows, action_dim), torch.as_tensor(valid)
+
+def segment_rewards(model,                 # a RewardEnsemble or TransformerRewardEnsemble
+                    dataset,               # .observation, .episode_len (.action for an (s, a) model)
+                    starts,                # segment starts, any shape S (global transition indices, each segment inside an episode)
+                    k: int,                # segment length
+                   ) -> torch.Tensor:      # M × S × k per-step rewards (with gradients unless disabled)
+    "Each member's per-step rewards of the k transitions of each segment."
+    starts = np.asarray(starts, dtype=np.int64); M = model.members
+    if isinstance(model, TransformerRewardEnsemble):
+        x, valid = _window_inputs(dataset, starts.reshape(-1), k, model.prefix, model.action_dim)
+        return model(x, valid)[..., model.prefix:].reshape(M, *starts.shape, k)
+    rows = segment_rows(starts.reshape(-1), k, dataset.episode_len)
+    x = transition_inputs(dataset, rows, model.action_dim)
+    return model(x.reshape(-1, x.shape[-1])).reshape(M, *starts.shape, k)
+
+@torch.no_grad()
+def transition_rewards(model,              # a RewardEnsemble or TransformerRewardEnsemble
+                       dataset,            # .observation, .episode_len (.action for an (s, a) model)
+                       t,                  # n global transition indices
+                       chunk: int = 1 << 15, # tokens per forward pass
+                       mean: bool = True,  # False: each member's rewards, M × n
+                      ) -> torch.Tensor:   # n ensemble-mean rewards (M × n with mean=False)
+    "The ensemble-mean (or each member's) reward of single transitions (a transformer reads the window of its episode ending at each)."
+    t, agg = np.asarray(t, dtype=np.int64).reshape(-1), (lambda r: r.mean(0)) if mean else (lambda r: r)
+    empty = torch.zeros((0,) if mean else (model.members, 0))
+    if not isinstance(model, TransformerRewardEnsemble):
+        x = transition_inputs(dataset, transition_rows(t, dataset.episode_len), model.action_dim)
+        parts = [agg(model(x[i:i + chunk])) for i in range(0, len(x), chunk)]
+        return torch.cat(parts, -1) if parts else empty
+    was, per = model.training, max(1, chunk // (model.prefix + 1))
+    model.eval()
+    try:
+        parts = []
+        for i in range(0, len(t), per):
+            x, valid = _window_inputs(dataset, t[i:i + per], 1, model.prefix, model.action_dim)
+            parts.append(agg(model(x, valid)[..., -1]))
+        return torch.cat(parts, -1) if parts else empty
+    finally: model.train(was)
+
+def require_finite_rewards(r,               # predictions: n (ensemble means) or M × … (per member)
+                           src: str,        # what to name: the model's folder, or the caller
+                           what: str = "transitions", # what the last axis counts
+                          ):
+    "`r`, unless it holds NaN or inf: then one `NonFiniteError` naming how many, the first, and (per member) which members."
+    a = np.asarray(r.detach().cpu() if torch.is_tensor(r) else r)
+    bad = ~np.isfinite(a)
+    if not bad.any(): return r
+    per_item = bad.reshape(-1, bad.shape[-1]).any(0) if a.ndim > 1 else bad
+    members = f", members {np.flatnonzero(bad.reshape(len(a), -1).any(1)).tolist()}" if a.ndim > 1 else ""
+    raise NonFiniteError(f"{src}: the reward ensemble predicts NaN or inf for {int(per_item.sum())} of {per_item.size} {what} "
+                         f"(first: {int(np.argmax(per_item))}{members}); stopped before using them (check the model's weights and inputs)")
+
+@torch.no_grad()
+def relabel_all(model,                     # a RewardEnsemble or TransformerRewardEnsemble
+                dataset,                   # .observation, .episode_len, .n_transitions
+                chunk: int = 1 << 15,      # tokens per forward pass
+                block: int = 256,          # transformer: transitions scored per window (plus its prefix)
+               ) -> np.ndarray:            # n_transitions float32
+    "The ensemble-mean reward of every transition; a transformer scores each episode in blocks, each with its prefix."
+    n, T = dataset.n_transitions, dataset.episode_len
+    if not isinstance(model, TransformerRewardEnsemble): return transition_rewards(model, dataset, np.arange(n), chunk).numpy()
+    was, out, b = model.training, np.empty(n, np.float32), min(block, T)
+    model.eval()
+    try:
+        firsts = np.arange(0, T, b)                                        # block starts within an episode
+        for length in sorted({min(b, T - f) for f in firsts}):
+            starts = (np.arange(0, n, T)[:, None] + firsts[[min(b, T - f) == length for f in firsts]]).reshape(-1)
+            per = max(1, chunk // (model.prefix + length))
+            for i in range(0, len(starts), per):
+                s = starts[i:i + per]
+                x, valid = _window_inputs(dataset, s, length, model.prefix, model.action_dim)
+                out[(s[:, None] + np.arange(length)).reshape(-1)] = model(x, valid)[..., model.prefix:].mean(0).reshape(-1).numpy()
+    finally: model.train(was)
+    return out
+
+def make_reward_ensemble(cfg: BTConfig,     # a BTConfig (an MLP) or a BTEnsembleConfig (its `arch`)
+                         obs_dim: int, action_dim: int = 0, seed: int = 0):
+    "The reward ensemble a config describes."
+    arch = getattr(cfg, "arch", "mlp")
+    if arch == "mlp": return RewardEnsemble(obs_dim, cfg.members, cfg.hidden, cfg.layers, seed, action_dim=action_dim)
+    if arch == "transformer":
+        return TransformerRewardEnsemble(obs_dim, cfg.members, cfg.hidden, cfg.layers, seed, action_dim, cfg.heads, cfg.context, cfg.dropout)
+    raise ConfigError(f"make_reward_ensemble: field 'bt.arch' is {arch!r}; expected one of {ARCHS}")
+
+
 # %% ../nbs/12_bt.ipynb #2cfd9f05
 def train_bt_reward(dataset,            # .observation, .episode_len (and .action for inputs='obs_action')
                     prefs,              # .starts1, .starts2, .labels (y in [-1, 1]; BT target p = (1 + y)/2), .k
@@ -102,24 +304,31 @@ def train_bt_reward(dataset,            # .observation, .episode_len (and .actio
                     progress: bool = True,
                     inputs: str = "next_obs", # 'obs_action': r̂(s, a) (paper, authors' code; FB-BT-T/FT); 'next_obs': r̂(s′) (MR, OPRL)
                    ) -> tuple[RewardEnsemble, list[float]]:
-    "Fit the BT reward ensemble on preference pairs; returns the model (with a `fit` dict: schedule, epochs, accuracies) and its loss per step."
+    "Fit the BT reward ensemble (MLP, or transformer with a `BTEnsembleConfig`) on preference pairs; returns the model (with a `fit` dict: schedule, epochs, accuracies) and its loss per step."
     cfg = cfg or BTConfig()
     if inputs not in INPUTS: raise ConfigError(f"train_bt_reward: argument 'inputs' is {inputs!r}; choose one of {INPUTS}")
     obs_dim = dataset.observation.shape[1]
     action_dim = dataset.action.shape[1] if inputs == "obs_action" else 0
-    model = RewardEnsemble(obs_dim, cfg.members, cfg.hidden, cfg.layers, seed, action_dim=action_dim)
+    model = make_reward_ensemble(cfg, obs_dim, action_dim, seed)          # cfg.arch: 'mlp' (a plain BTConfig) or 'transformer'
+    tf = isinstance(model, TransformerRewardEnsemble)
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
     check_starts(prefs, dataset)
     rows1 = segment_rows(prefs.starts1, prefs.k, dataset.episode_len)  # n × k next-state rows
     rows2 = segment_rows(prefs.starts2, prefs.k, dataset.episode_len)
     labels = torch.as_tensor(np.asarray(prefs.labels), dtype=torch.float32)
+    starts = np.stack([np.asarray(prefs.starts1), np.asarray(prefs.starts2)], 1)   # n × 2 (the transformer's windows)
     gen, n, k, M = rng(seed, "bt-batches"), len(labels), prefs.k, cfg.members
     losses, accs = [], []
 
     def step(idx):                                                         # idx: M × m pair indices, one row per member
         m = idx.shape[1]
-        rows = np.stack([rows1[idx], rows2[idx]], axis=2)                  # M × m × 2 × k
-        r = model(transition_inputs(dataset, rows, action_dim).reshape(M, m * 2 * k, -1)).reshape(M, m, 2, k)
+        if tf:                                                             # each segment with its episode's prefix tokens
+            x, valid = _window_inputs(dataset, starts[idx], k, model.prefix, action_dim)   # M × m × 2 × (P + k) × in
+            L = model.prefix + k
+            r = model(x.reshape(M, m * 2, L, -1), valid.reshape(M, m * 2, L))[..., model.prefix:].reshape(M, m, 2, k)
+        else:
+            rows = np.stack([rows1[idx], rows2[idx]], axis=2)              # M × m × 2 × k
+            r = model(transition_inputs(dataset, rows, action_dim).reshape(M, m * 2 * k, -1)).reshape(M, m, 2, k)
         R = r.sum(-1)                                                      # M × m × 2 predicted returns
         y = labels[torch.as_tensor(idx)]                                   # M × m
         loss = sum(logistic_pref_loss(R[j, :, 0] - R[j, :, 1], y[j], ties="soft") for j in range(M))   # a tie counts once
@@ -141,7 +350,8 @@ def train_bt_reward(dataset,            # .observation, .episode_len (and .actio
                 a, s = step(perm[:, i:i + cfg.batch]); right += a; strict += s
             accs.append((right / strict).tolist() if strict.min() > 0 else [math.nan] * M)
             if min(accs[-1]) >= cfg.stop_acc: break                       # NaN (no strict pair) never stops early
-    model.fit = {"inputs": inputs, "schedule": "epochs" if cfg.epochs else "steps", "epochs": len(accs), "steps": len(losses),
+    if tf: model.eval()                                                    # dropout off from here on
+    model.fit = {"inputs": inputs, "arch": "transformer" if tf else "mlp", "schedule": "epochs" if cfg.epochs else "steps", "epochs": len(accs), "steps": len(losses),
                  "train_acc": accs, "stopped_early": bool(cfg.epochs and len(accs) < cfg.epochs)}
     return model, losses
 
@@ -156,6 +366,5 @@ def fb_bt_t(model,                 # an FBModel (.infer_z_from_rewards)
     t = np.sort(rng(seed, "z-inference").choice(dataset.n_transitions, size=min(n_samples, dataset.n_transitions), replace=False))
     rows = transition_rows(t, dataset.episode_len)
     next_obs = torch.as_tensor(np.asarray(dataset.observation[rows]), dtype=torch.float32)
-    x = transition_inputs(dataset, rows, reward_model.action_dim)         # n × in
-    r_hat = torch.cat([reward_model(c).mean(0) for c in x.split(1 << 15)])
+    r_hat = transition_rewards(reward_model, dataset, t, 1 << 15)         # n (a transformer: the window ending at each)
     return model.infer_z_from_rewards(next_obs, r_hat)

@@ -18,14 +18,14 @@ from tqdm.auto import tqdm
 
 from .core import rng, torch_generator, atomic_write_json, pick_device, read_json, write_result
 from .config import BTConfig, PRESETS, _device, _ge, _gt, _one_of, check_task
-from .errors import CheckpointError, ConfigError, PreferenceError
+from .errors import ConfigError, PreferenceError
 from .data import segment_rows
 from .prefs import PreferenceSet, label_stats, pbrl_pairs
 from .bt import train_bt_reward
 from .iql import check_rules, config_from_dict_strict, set_fields
-from .mr import MR_RULES, MRConfig, run_mr
-from .queries import (QUERY_RULES, QueryConfig, ScriptedTeacher, _first_difference, _int_seed, disagreement,
-                            ensemble_pref_probs, oprl_config, query_schedule)
+from .mr import MR_RULES, MRConfig, run_mr, with_arch_fields
+from .queries import (QUERY_RULES, QueryConfig, ScriptedTeacher, _first_difference, _int_seed, check_query_run,
+                            disagreement, ensemble_pref_probs, open_query_folder, oprl_config, query_schedule)
 
 # %% auto #0
 __all__ = ['EMBED_RULES', 'CLARIFY_RULES', 'EMBED_PRESETS', 'SegmentEncoder', 'sq_dist', 'ambiguity_loss', 'quadrilateral_loss',
@@ -309,10 +309,14 @@ def clarify_config(preset: str | None = None, # 'smoke' | 'quick' | 'paper' (Non
     return set_fields(cfg, overrides, CLARIFY_RULES, f"clarify_config({o.preset!r})")
 
 def clarify_config_from_dict(d: dict, src: str = "<dict>") -> ClarifyConfig:
-    "A `ClarifyConfig` from parsed JSON, strictly."
+    "A `ClarifyConfig` from parsed JSON, strictly (a file from before `mr.bt.arch` is an MLP)."
+    if isinstance(d, dict) and isinstance(d.get("mr"), dict): d = {**d, "mr": with_arch_fields(d["mr"])}
     return config_from_dict_strict(ClarifyConfig, d, CLARIFY_RULES, src)
 
 # %% ../nbs/12f_clarify.ipynb #6f518938
+def _clarify_differences(saved, cfg) -> list[str]:   # the queries and the embedding are fixed once labels are spent (MR checks its own)
+    return [d for d in [_first_difference(saved.queries, cfg.queries, "queries.") or _first_difference(saved.embed, cfg.embed, "embed.")] if d]
+
 def run_clarify(dataset,                    # an fbpbrl Dataset
                 task: str,                  # the task whose reward the teacher and the evaluation use, e.g. 'walker_walk'
                 cfg: ClarifyConfig,
@@ -328,15 +332,9 @@ def run_clarify(dataset,                    # an fbpbrl Dataset
     out_dir = Path(out_dir); check_task(task)
     cfg_file, q_file, q_info = out_dir / "clarify_config.json", out_dir / "queries.npz", out_dir / "queries.json"
     check_rules(cfg, CLARIFY_RULES, str(cfg_file))
-    if cfg_file.is_file():
-        if not resume: raise CheckpointError(f"{out_dir}: already holds a CLARIFY run; resume it (resume=True), or use another folder")
-        saved = clarify_config_from_dict(read_json(cfg_file), str(cfg_file))
-        diff = _first_difference(saved.queries, cfg.queries, "queries.") or _first_difference(saved.embed, cfg.embed, "embed.")
-        if diff: raise ConfigError(f"{cfg_file}: the run does not match the config ({diff})")
-    out_dir.mkdir(parents=True, exist_ok=True)
-    atomic_write_json(cfg_file, dataclasses.asdict(cfg))
     q = cfg.queries
-    sched = query_schedule(q.budget, q.rounds, q.initial or None)
+    sched = check_query_run(cfg, cfg_file)                             # refused before anything is written
+    open_query_folder(out_dir, cfg_file, cfg, resume, "a CLARIFY run", clarify_config_from_dict, _clarify_differences)
     if resume and q_file.is_file() and q_info.is_file():
         prefs = PreferenceSet.load(q_file, dataset)
         if (prefs.task, prefs.seed, prefs.protocol, len(prefs)) != (task, seed, "clarify", q.budget):

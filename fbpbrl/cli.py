@@ -29,7 +29,7 @@ __all__ = ['Domain', 'Preset', 'Overrides', 'ShortN', 'COMMANDS', 'snakemake_com
 # %% ../nbs/14_cli.ipynb #55d14afa
 def snakemake_command(preset: str | None = None, # 'smoke' | 'quick' | 'paper' (None: quick, smoke under tests/CI)
                       seeds=(0,),                # seeds of the per-seed stages
-                      variants: bool = False,    # add the PG-FT variant stages (23_variants)
+                      variants: bool = False,    # add the PG-FT variant stages (23_variants); False: the suite's default
                       suite: str = "main",       # which tasks (the Snakefile's SUITES)
                       cores: int = 2,            # --cores: 1-thread stages at a time on the CPU presets
                       gpus: int = 1,             # --resources gpu=: GPU stages at a time (paper preset)
@@ -47,8 +47,8 @@ def snakemake_command(preset: str | None = None, # 'smoke' | 'quick' | 'paper' (
     if len(set(seeds)) != len(seeds):
         raise ConfigError(f"--seeds {' '.join(map(str, seeds))}: duplicate seed {next(s for s in seeds if seeds.count(s) > 1)}")
     if not suite or "=" in suite or " " in suite: raise ConfigError(f"--suite {suite!r}: expected a suite name such as main")
-    cfg = {"preset": preset, "seeds": ",".join(map(str, seeds)), "variants": str(bool(variants)).lower(), "suite": suite,
-           **(config or {})}
+    cfg = {"preset": preset, "seeds": ",".join(map(str, seeds)), **({"variants": "true"} if variants else {}), "suite": suite,
+           **(config or {})}         # no `variants`: the suite's default (false on main, true on full)
     return ([sys.executable, "-m", "snakemake", "--cores", str(cores), "--resources", f"gpu={gpus}", "--rerun-incomplete"]
             + (["--dry-run"] if dry_run else []) + list(extra)
             + ["--config"] + [f"{k}={v}" for k, v in cfg.items()])     # last: --config takes every word after it

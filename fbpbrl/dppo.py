@@ -28,7 +28,7 @@ from .prefs import check_starts
 from .runs import (Run, load_optims_state, np_rng_from_state, np_rng_state, optims_state, prefixed, read_state,
                          require, set_torch_gen_state, sha256, unprefixed, write_state)
 from .iql import _load_into, check_rules, config_from_dict_strict, mlp, orthogonal_init_, set_fields
-from .mr import open_run_folder, prefs_digest
+from .mr import check_prefs_dataset, open_run_folder, prefs_digest
 
 # %% auto #0
 __all__ = ['DPPO_RULES', 'DPPO_PRESETS', 'DPPO_RESUMABLE', 'ATTN_LOGIT_MAX', 'DPPO_KIND', 'DPPOConfig', 'dppo_config',
@@ -522,7 +522,7 @@ def run_dppo(dataset,                    # an fbpbrl.data.Dataset (observation, 
     check_rules(cfg, DPPO_RULES, str(out_dir / "config.json"))
     if getattr(dataset, "domain", None) not in (None, domain):
         raise DataError(f"{getattr(dataset, 'path', 'dataset')}: field 'domain' is {dataset.domain!r}, but the task is {task!r}")
-    check_starts(prefs, dataset)
+    check_prefs_dataset(prefs, dataset); check_starts(prefs, dataset)
     k = cfg.seq_len or int(prefs.k)
     if k > dataset.episode_len: raise ConfigError(f"{out_dir / 'config.json'}: field 'seq_len' is {k}; episodes have {dataset.episode_len} steps")
     total = int(steps if steps is not None else cfg.steps)

@@ -18,7 +18,7 @@ from tqdm.auto import tqdm
 
 from .core import Timer, atomic_write_json, pick_device, read_json, rng, write_result
 from .config import BTConfig, PRESETS, RULES, _device, _ge, _one_of, _unit, check_task, eval_seed, get_config
-from .errors import CheckpointError, ConfigError, DataError, PreferenceError
+from .errors import ConfigError, DataError, PreferenceError
 from .data import segment_returns, segment_rows
 from .envs import split_task
 from .evaluate import reward_sample, rollout
@@ -26,7 +26,7 @@ from .prefs import PreferenceSet, check_starts, corrupt_labels, domain_of, pbrl_
 from .human_labels import ranked_pairs
 from .losses import logistic_pref_loss, soft_label
 from .bt import RewardEnsemble
-from .mr import _digest, relabel_rewards, rescale_rewards
+from .mr import check_prefs_dataset, open_run_folder, prefs_digest, relabel_rewards, rescale_rewards
 from .iql import (IQL_RULES, IQLConfig, Transitions, check_rules, config_from_dict_strict, iql_config, iql_differences,
                         set_fields, train_iql)
 
@@ -133,12 +133,8 @@ def save_rlt(folder,                 # destination folder: lire_prefs.npz and rl
     "Write an RLT (its preference set, then its record) atomically; returns the folder."
     folder = Path(folder); folder.mkdir(parents=True, exist_ok=True)
     prefs.save(folder / "lire_prefs.npz")
-    atomic_write_json(folder / "rlt.json", {**info, "prefs_sha256": _prefs_digest(prefs)})
+    atomic_write_json(folder / "rlt.json", {**info, "prefs_sha256": prefs_digest(prefs)})
     return folder
-
-def _prefs_digest(prefs) -> str:
-    return _digest(np.asarray(prefs.starts1, np.int64), np.asarray(prefs.starts2, np.int64),
-                   np.asarray(prefs.labels, np.float32), np.int64(prefs.k))
 
 def load_rlt(folder,                 # a folder written by `save_rlt`
              dataset=None,           # if given: refuse an RLT made on another dataset
@@ -149,7 +145,7 @@ def load_rlt(folder,                 # a folder written by `save_rlt`
     info = read_json(rec_file)
     if info.get("format") != RLT_FORMAT: raise PreferenceError(f"{rec_file}: field 'format' is {info.get('format')!r}, expected {RLT_FORMAT!r}")
     prefs = PreferenceSet.load(folder / "lire_prefs.npz", dataset)
-    if info.get("prefs_sha256") != _prefs_digest(prefs):
+    if info.get("prefs_sha256") != prefs_digest(prefs):
         raise PreferenceError(f"{rec_file}: field 'prefs_sha256' does not match {folder / 'lire_prefs.npz'}; the two files are from different RLTs")
     return prefs, info
 
@@ -272,24 +268,13 @@ def run_lire(dataset,                    # an fbpbrl.data.Dataset (observation, 
     check_rules(cfg, LIRE_RULES, str(out_dir / "config.json"))
     if getattr(dataset, "domain", None) not in (None, domain):
         raise DataError(f"{getattr(dataset, 'path', 'dataset')}: field 'domain' is {dataset.domain!r}, but the task is {task!r}")
+    if prefs is not None: check_prefs_dataset(prefs, dataset); check_starts(prefs, dataset)   # given pairs: refused before any file
     total = int(steps if steps is not None else cfg.iql.steps)
     run_info = {"task": task, "seed": seed, "dataset_fingerprint": getattr(dataset, "fingerprint", None),
-                "prefs_sha256": _prefs_digest(prefs) if prefs is not None else "scripted"}
-    cfg_file, info_file, res_file, rlt_dir = out_dir / "config.json", out_dir / "run.json", out_dir / "results.json", out_dir / "rlt"
-    if cfg_file.is_file() or info_file.is_file():
-        if not resume: raise CheckpointError(f"{out_dir}: already holds a LiRE run; resume it (resume=True), or use another folder")
-        saved = lire_config_from_dict(read_json(cfg_file), str(cfg_file))
-        diff = lire_differences(saved, cfg)
-        if diff: raise ConfigError(f"{cfg_file}: the run does not match the config ({'; '.join(diff)})")
-        got = read_json(info_file)
-        bad = [k for k in run_info if got.get(k) != run_info[k]]
-        if bad: raise (PreferenceError if bad[0] == "prefs_sha256" else CheckpointError)(
-            f"{info_file}: field '{bad[0]}' is {str(got.get(bad[0]))[:24]!r}, this call's is {str(run_info[bad[0]])[:24]!r}; use another folder")
-        if res_file.is_file():
-            done = read_json(res_file)
-            if done.get("result", {}).get("methods", {}).get("lire", {}).get("iql_steps") == total: return done
-    out_dir.mkdir(parents=True, exist_ok=True)
-    atomic_write_json(cfg_file, dataclasses.asdict(cfg)); atomic_write_json(info_file, run_info)
+                "prefs_sha256": prefs_digest(prefs) if prefs is not None else "scripted"}
+    res_file, rlt_dir = out_dir / "results.json", out_dir / "rlt"
+    done = open_run_folder(out_dir, cfg, run_info, resume, "a LiRE run", lire_config_from_dict, lire_differences, ("lire", "iql_steps"), total)
+    if done is not None: return done
     times = {}
 
     with Timer() as t:                                                     # 1. the ranked lists and their pairs
@@ -298,7 +283,6 @@ def run_lire(dataset,                    # an fbpbrl.data.Dataset (observation, 
             prefs, info = lire_preferences(dataset, task, cfg.budget, cfg.q, cfg.segment_len, cfg.tie_eps, cfg.noise, seed, progress)
             save_rlt(rlt_dir, prefs, info)
         else:
-            check_starts(prefs, dataset)
             info = {"format": RLT_FORMAT, "given": True, "n_pairs": len(prefs), "n_tie_pairs": prefs.n_ties, "source": prefs.source}
             save_rlt(rlt_dir, prefs, info)
     times["rlt_s"] = t.seconds

@@ -5,7 +5,6 @@
 # %% ../nbs/12b_mr.ipynb #97f89921
 from __future__ import annotations
 
-import copy
 import dataclasses
 import hashlib
 import time
@@ -15,49 +14,56 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from .core import Timer, atomic_write_json, pick_device, read_json, write_result
+from .core import Timer, atomic_write_json, pick_device, read_json, rng, write_result
 from .config import BTConfig, PRESETS, RULES, _ge, _one_of, check_task, eval_seed, get_config
-from .errors import CheckpointError, ConfigError, DataError, PreferenceError
+from .errors import CheckpointError, ConfigError, DataError, NonFiniteError, PreferenceError
 from .data import transition_rows
 from .envs import split_task
 from .evaluate import reward_sample, rollout
-from .bt import RewardEnsemble, train_bt_reward
+from .bt import (BT_ARCH_RULES, BTEnsembleConfig, RewardEnsemble, TransformerRewardEnsemble, bt_ensemble_config, relabel_all,
+                       require_finite_rewards, train_bt_reward, transition_rewards)
 from .iql import (IQL_RULES, IQLConfig, Transitions, check_rules, config_from_dict_strict, iql_config, iql_differences,
                         set_fields, train_iql)
 
 # %% auto #0
-__all__ = ['MR_RULES', 'MRConfig', 'mr_config', 'mr_config_from_dict', 'mr_differences', 'relabel_rewards', 'rescale_rewards',
-           'prefs_digest', 'open_run_folder', 'run_mr']
+__all__ = ['MR_RULES', 'MRConfig', 'mr_config', 'mr_config_from_dict', 'with_arch_fields', 'mr_differences', 'relabel_rewards',
+           'rescale_rewards', 'prefs_digest', 'open_run_folder', 'check_prefs_dataset', 'check_bt_arch', 'run_mr']
 
 # %% ../nbs/12b_mr.ipynb #82e03bbf
 @dataclass
 class MRConfig:
     "MR: the project's Bradley–Terry reward ensemble, then IQL on the relabelled dataset."
     preset: str = "paper"            # which preset filled this tree
-    bt: BTConfig = field(default_factory=BTConfig)    # the reward model (FB-BT-T's)
+    bt: BTEnsembleConfig = field(default_factory=BTEnsembleConfig)  # the reward model: FB-BT-T's MLP, or bt.arch='transformer'
     iql: IQLConfig = field(default_factory=IQLConfig) # the offline RL
     reward_norm: str = "minmax"      # learned rewards before IQL: 'minmax' (to [0, 1] over the dataset) or 'none'
     eval_episodes: int = 10          # evaluation episodes (1000 steps each); also the learning curve's
     relabel_chunk: int = 1 << 15     # states per forward pass of the reward model when relabelling
 
 MR_RULES = {"preset": _one_of(*PRESETS), "reward_norm": _one_of("minmax", "none"), "eval_episodes": _ge(1), "relabel_chunk": _ge(1),
-            **{k: v for k, v in RULES.items() if k.startswith("bt.")}, **{f"iql.{k}": v for k, v in IQL_RULES.items()}}
+            **{k: v for k, v in RULES.items() if k.startswith("bt.")}, **BT_ARCH_RULES, **{f"iql.{k}": v for k, v in IQL_RULES.items()}}
 
 def mr_config(preset: str | None = None, # 'smoke' | 'quick' | 'paper' (None: smoke under tests, else quick, like `get_config`)
               **overrides,               # dotted fields, '__' for '.', e.g. iql__steps=1000
              ) -> MRConfig:
     "MR's config of a preset: BT and evaluation episodes from the FB preset, IQL from `iql_config`, then the overrides."
     fb = get_config(preset)
-    cfg = MRConfig(preset=fb.preset, bt=copy.deepcopy(fb.bt), iql=iql_config(fb.preset), eval_episodes=fb.eval.episodes)
+    cfg = MRConfig(preset=fb.preset, bt=bt_ensemble_config(fb.bt), iql=iql_config(fb.preset), eval_episodes=fb.eval.episodes)
     return set_fields(cfg, overrides, MR_RULES, f"mr_config({fb.preset!r})")
 
 def mr_config_from_dict(d: dict, src: str = "<dict>") -> MRConfig:
-    "An `MRConfig` from parsed JSON, strictly (unknown, mistyped, missing or out-of-range fields refused)."
-    return config_from_dict_strict(MRConfig, d, MR_RULES, src)
+    "An `MRConfig` from parsed JSON, strictly (unknown, mistyped, missing or out-of-range fields refused; a file from before `bt.arch` is an MLP)."
+    return config_from_dict_strict(MRConfig, with_arch_fields(d), MR_RULES, src)
+
+def with_arch_fields(d):    # a parsed config holding a 'bt' section
+    "`d` with the MLP's architecture fields added to its 'bt' section when it was saved before they existed."
+    if isinstance(d, dict) and isinstance(d.get("bt"), dict) and "arch" not in d["bt"]:
+        d = {**d, "bt": {**{k: getattr(BTEnsembleConfig(), k) for k in ("arch", "heads", "context", "dropout")}, **d["bt"]}}
+    return d
 
 def mr_differences(saved: MRConfig, cfg: MRConfig) -> list[str]:
     "What a resuming config changes that a run in progress cannot take: the BT section, the relabelling, IQL's training fields."
-    out = [f"bt.{f.name}: saved {getattr(saved.bt, f.name)!r} vs {getattr(cfg.bt, f.name)!r}" for f in dataclasses.fields(BTConfig)
+    out = [f"bt.{f.name}: saved {getattr(saved.bt, f.name)!r} vs {getattr(cfg.bt, f.name)!r}" for f in dataclasses.fields(BTEnsembleConfig)
            if getattr(saved.bt, f.name) != getattr(cfg.bt, f.name)]
     for k in ("reward_norm", "relabel_chunk"):       # the chunk too: batched matmuls of other sizes round differently
         if getattr(saved, k) != getattr(cfg, k): out.append(f"{k}: saved {getattr(saved, k)!r} vs {getattr(cfg, k)!r}")
@@ -69,15 +75,27 @@ def relabel_rewards(reward_model: RewardEnsemble, # .reward(obs) → n
                     dataset,                      # .observation (rows), .episode_len, .n_transitions
                     chunk: int = 1 << 15,         # states per forward pass
                     progress: bool = False,
+                    src: str = "reward model",    # names the model in a non-finite error (run_mr: its folder)
                    ) -> np.ndarray:
-    "The reward model's mean reward of every transition's next state: n_transitions float32."
+    "The reward model's mean reward of every transition's next state (a transformer: its window): n_transitions float32, all finite."
     from tqdm.auto import tqdm
+    if isinstance(reward_model, TransformerRewardEnsemble): return _finite(relabel_all(reward_model, dataset, chunk), reward_model, dataset, src)
     n = dataset.n_transitions; out = np.empty(n, np.float32)
     for i in tqdm(range(0, n, chunk), desc="relabel (BT reward)", disable=not progress):
         t = np.arange(i, min(i + chunk, n))
         obs = torch.as_tensor(np.asarray(dataset.observation[transition_rows(t, dataset.episode_len)]), dtype=torch.float32)
         out[t] = reward_model.reward(obs, chunk).numpy()
-    return out
+    return _finite(out, reward_model, dataset, src)
+
+def _finite(r, reward_model, dataset, src):
+    "r, or a NonFiniteError naming the transitions and members that predict NaN or inf."
+    bad = np.flatnonzero(~np.isfinite(r))
+    if len(bad):
+        per = transition_rewards(reward_model, dataset, bad[:4096], mean=False)   # M × (≤ 4096): which members
+        members = np.flatnonzero(~torch.isfinite(per).all(1).numpy()).tolist()
+        raise NonFiniteError(f"{src}: the reward ensemble predicts NaN or inf for {len(bad)} of {len(r)} transitions (first: {bad[0]}, "
+                             f"members {members}); relabelling stopped before IQL (check the model's weights and inputs)")
+    return r
 
 def rescale_rewards(r: np.ndarray, how: str = "minmax") -> np.ndarray:
     "'minmax': (r − min)/(max − min) over the dataset (all zeros if constant); 'none': r unchanged."
@@ -121,6 +139,22 @@ def open_run_folder(out_dir: Path,       # the baseline's run folder
     atomic_write_json(cfg_file, dataclasses.asdict(cfg)); atomic_write_json(info_file, run_info)
     return None
 
+def check_prefs_dataset(prefs,     # a PreferenceSet (its dataset_fingerprint, source)
+                        dataset,   # the dataset a baseline is given (its fingerprint, path)
+                       ):
+    "Refuse preferences made for another dataset (both fingerprints known and different): the segments would index other states."
+    fp, dfp = getattr(prefs, "dataset_fingerprint", None), getattr(dataset, "fingerprint", None)
+    if fp is not None and dfp is not None and fp != dfp:
+        raise PreferenceError(f"{getattr(prefs, 'source', None) or 'preferences'}: field 'dataset_fingerprint' is {str(fp)[:16]!r}…, but the dataset "
+                              f"{str(getattr(dataset, 'path', ''))} has {str(dfp)[:16]!r}…; these preferences were made for another dataset")
+
+def check_bt_arch(bt,          # a BTConfig or BTEnsembleConfig
+                  src: str,    # the config file, for the message
+                 ):
+    "The cross-field rule of a transformer reward model (width a multiple of the heads), checked before a run writes anything."
+    if getattr(bt, "arch", "mlp") == "transformer" and bt.hidden % bt.heads:
+        raise ConfigError(f"{src}: field 'bt.hidden' is {bt.hidden}; a transformer reward model needs a multiple of bt.heads = {bt.heads}")
+
 def run_mr(dataset,                    # an fbpbrl.data.Dataset (observation, action, discount, episode_len, fingerprint)
            prefs,                      # the training PreferenceSet (starts1, starts2, labels, k)
            task: str,                  # the paper task whose true reward evaluates the policy, e.g. 'walker_walk'
@@ -140,6 +174,10 @@ def run_mr(dataset,                    # an fbpbrl.data.Dataset (observation, ac
     check_rules(cfg, MR_RULES, str(out_dir / "config.json"))
     if getattr(dataset, "domain", None) not in (None, domain):
         raise DataError(f"{getattr(dataset, 'path', 'dataset')}: field 'domain' is {dataset.domain!r}, but the task is {task!r}")
+    check_prefs_dataset(prefs, dataset); check_bt_arch(cfg.bt, str(out_dir / "config.json"))
+    if reward_model is not None:                                           # a given model with non-finite weights: refused before any file
+        bad = next((n for n, p in reward_model.named_parameters() if not torch.isfinite(p).all()), None)
+        if bad: raise NonFiniteError(f"run_mr: argument 'reward_model' has NaN or inf in tensor '{bad}'")
     total = int(steps if steps is not None else cfg.iql.steps)
     run_info = {"task": task, "seed": seed, "dataset_fingerprint": getattr(dataset, "fingerprint", None), "prefs_sha256": prefs_digest(prefs)}
     done = open_run_folder(out_dir, cfg, run_info, resume, "an MR run", mr_config_from_dict, mr_differences, ("mr", "iql_steps"), total)
@@ -155,7 +193,7 @@ def run_mr(dataset,                    # an fbpbrl.data.Dataset (observation, ac
             atomic_write_json(out_dir / "bt_losses.json", {"losses": losses}); rm.save(bt_dir)   # the folder last: it marks the stage done
     times["bt_s"] = t.seconds
     with Timer() as t:                                                     # 2. relabel every transition
-        r_hat = relabel_rewards(rm.cpu(), dataset, cfg.relabel_chunk, progress)
+        r_hat = relabel_rewards(rm.cpu(), dataset, cfg.relabel_chunk, progress, src=str(bt_dir))
         data = Transitions.from_dataset(dataset, rescale_rewards(r_hat, cfg.reward_norm), device=pick_device(cfg.iql.device))
     times["relabel_s"] = t.seconds
 
@@ -172,10 +210,15 @@ def run_mr(dataset,                    # an fbpbrl.data.Dataset (observation, ac
     times["eval_s"] = t.seconds
 
     mr = {"mean": final.mean, "std": final.std, "returns": final.returns.tolist(), "iql_steps": agent.step,
-          "bt_final_loss": float(np.mean(losses[-50:])) if losses else None, "reward_model_given": reward_model is not None}
+          "bt_final_loss": float(np.mean(losses[-50:])) if losses else None, "reward_model_given": reward_model is not None,
+          "bt_arch": getattr(rm, "arch", "mlp")}
     if diagnostics:
         obs_s, r_s = reward_sample(dataset, task, 2000, eval_seed(seed, "bt_scatter"))
-        r_m = rm.reward(torch.as_tensor(obs_s)).numpy()
+        if isinstance(rm, TransformerRewardEnsemble):                      # the same sample, by transition (it needs the windows)
+            t_s = np.sort(rng(eval_seed(seed, "bt_scatter"), "reward-sample", task).choice(dataset.n_transitions, size=len(r_s), replace=False))
+            assert np.array_equal(np.asarray(dataset.observation[transition_rows(t_s, dataset.episode_len)]), obs_s), "reward_sample changed its draw"
+            r_m = r_hat[t_s]
+        else: r_m = rm.reward(torch.as_tensor(obs_s)).numpy()
         mr["reward_corr"] = float(np.corrcoef(r_m, r_s)[0, 1]) if r_s.std() > 0 and r_m.std() > 0 else float("nan")
     ev = out_dir / "iql" / "eval.csv"
     if curves and ev.is_file():

@@ -7,11 +7,11 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import hashlib
 import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import torch
@@ -29,7 +29,7 @@ from .runs import (Run, load_optims_state, np_rng_from_state, np_rng_state, opti
                          require, unprefixed, write_state)
 from .iql import _load_into, check_rules, config_from_dict_strict, set_fields
 from .dppo import SegmentData
-from .mr import open_run_folder, prefs_digest
+from .mr import check_prefs_dataset, open_run_folder, prefs_digest
 
 # %% auto #0
 __all__ = ['OPPO_RULES', 'OPPO_PRESETS', 'OPPO_RESUMABLE', 'OPPO_KIND', 'OPPOConfig', 'oppo_config', 'oppo_config_from_dict',
@@ -423,10 +423,6 @@ def load_oppo(path, cfg: OPPOConfig | None = None, device="cpu", restore_rng: bo
     data_rng = np_rng_from_state(require(st.meta, "data_rng", f"{mf}: field 'meta'"), f"{mf}: field 'data_rng'")
     return agent, st.step, data_rng, st.meta
 
-def _pairs_digest(starts1, starts2, labels, K) -> str:
-    return hashlib.sha256(b"".join(np.ascontiguousarray(a).tobytes() for a in (np.asarray(starts1, np.int64), np.asarray(starts2, np.int64),
-                                                                                  np.asarray(labels, np.float32), np.int64(K)))).hexdigest()
-
 def train_oppo(seg: SegmentData,
                prefs,                     # starts1, starts2, labels, k (a PreferenceSet); windows: the first K steps of each segment
                cfg: OPPOConfig,
@@ -447,7 +443,8 @@ def train_oppo(seg: SegmentData,
     set_threads(cfg.threads); seed_everything(seed)
     s1, s2 = np.asarray(prefs.starts1, np.int64), np.asarray(prefs.starts2, np.int64)
     labels = torch.as_tensor(np.asarray(prefs.labels, np.float32), device=seg.device)
-    fp = f"{seg.fingerprint}:{_pairs_digest(s1, s2, prefs.labels, K)[:16]}"        # the data, the labelled windows
+    windows = SimpleNamespace(starts1=s1, starts2=s2, labels=prefs.labels, k=K)     # the labelled windows: the pairs with length K
+    fp = f"{seg.fingerprint}:{prefs_digest(windows)[:16]}"                          # the data, the labelled windows
     extra = {"data_fingerprint": fp, "seed": seed}
     def save(path, step): return save_oppo(path, agent, step, data_rng, extra)
     run = Run(out_dir, cfg, save, resume, check=lambda c, src: check_rules(c, OPPO_RULES, src))
@@ -517,7 +514,7 @@ def run_oppo(dataset,                    # an fbpbrl.data.Dataset (observation, 
     check_rules(cfg, OPPO_RULES, str(out_dir / "config.json"))
     if getattr(dataset, "domain", None) not in (None, domain):
         raise DataError(f"{getattr(dataset, 'path', 'dataset')}: field 'domain' is {dataset.domain!r}, but the task is {task!r}")
-    check_starts(prefs, dataset)
+    check_prefs_dataset(prefs, dataset); check_starts(prefs, dataset)
     if cfg.context > int(prefs.k): raise ConfigError(f"{out_dir / 'config.json'}: field 'context' is {cfg.context}; the preferences' segments have {prefs.k} steps")
     total = int(steps if steps is not None else cfg.steps)
     run_info = {"task": task, "seed": seed, "dataset_fingerprint": getattr(dataset, "fingerprint", None), "prefs_sha256": prefs_digest(prefs)}

@@ -21,14 +21,15 @@ from .errors import CheckpointError, ConfigError, PreferenceError
 from .data import embed_segments, segment_returns, segment_rows
 from .cpts import design
 from .prefs import PreferenceSet, corrupt_labels, domain_of, label_stats, pbrl_pairs, teacher_labels
-from .bt import RewardEnsemble, train_bt_reward
+from .bt import RewardEnsemble, TransformerRewardEnsemble, require_finite_rewards, segment_rewards, train_bt_reward
 from .iql import check_rules, config_from_dict_strict, set_fields
-from .mr import MR_RULES, MRConfig, mr_config, run_mr
+from .mr import MR_RULES, MRConfig, check_bt_arch, mr_config, run_mr, with_arch_fields
 
 # %% auto #0
 __all__ = ['QUERY_RULES', 'OPRL_RULES', 'QUERY_PRESETS', 'OPRL_IQL_STEPS', 'ScriptedTeacher', 'query_schedule', 'disagreement',
            'ensemble_pref_probs', 'oprl_queries', 'Design', 'greedy_design', 'coverage', 'pair_features',
-           'fb_active_queries', 'QueryConfig', 'OPRLConfig', 'oprl_config', 'oprl_config_from_dict', 'run_oprl']
+           'fb_active_queries', 'QueryConfig', 'OPRLConfig', 'oprl_config', 'oprl_config_from_dict', 'check_query_run',
+           'open_query_folder', 'run_oprl']
 
 # %% ../nbs/12c_queries.ipynb #24629cb0
 class ScriptedTeacher:
@@ -94,14 +95,19 @@ def ensemble_pref_probs(reward_model: RewardEnsemble, # M members
                         starts1, starts2,             # P candidate pairs (global transition indices)
                         k: int,                       # segment length
                         chunk_pairs: int = 256,       # pairs per forward pass
+                        src: str = "ensemble_pref_probs", # names the ensemble in a non-finite error
                        ) -> torch.Tensor:             # M × P
-    "Each member's probability σ(R̂_m(σ¹) − R̂_m(σ²)) that the first segment of each candidate pair is preferred."
-    T, out = dataset.episode_len, []
+    "Each member's probability σ(R̂_m(σ¹) − R̂_m(σ²)) that the first segment of each candidate pair is preferred; NaN or inf returns stop here."
+    T, out, sums = dataset.episode_len, [], []
     for i in range(0, len(starts1), chunk_pairs):
+        if isinstance(reward_model, TransformerRewardEnsemble):            # each segment with its episode's prefix (`fbpbrl.bt`)
+            R = segment_rewards(reward_model.eval(), dataset, np.stack([starts1[i:i + chunk_pairs], starts2[i:i + chunk_pairs]], 1), k).sum(-1)
+            out.append(torch.sigmoid(R[..., 0] - R[..., 1])); sums.append(R.sum(-1)); continue
         rows = np.stack([segment_rows(starts1[i:i + chunk_pairs], k, T), segment_rows(starts2[i:i + chunk_pairs], k, T)], 1)  # m × 2 × k
         obs = torch.as_tensor(np.asarray(dataset.observation[rows.reshape(-1)]), dtype=torch.float32)
         R = reward_model(obs).reshape(reward_model.members, *rows.shape).sum(-1)   # M × m × 2 segment returns
-        out.append(torch.sigmoid(R[..., 0] - R[..., 1]))
+        out.append(torch.sigmoid(R[..., 0] - R[..., 1])); sums.append(R.sum(-1))
+    if sums: require_finite_rewards(torch.cat(sums, 1), src, "candidate pairs")   # M × P: a NaN would rank pairs silently
     return torch.cat(out, 1)
 
 # %% ../nbs/12c_queries.ipynb #68d79243
@@ -132,7 +138,7 @@ def oprl_queries(dataset,                  # an fbpbrl Dataset (observation, epi
     for r in tqdm(range(1, len(sched)), desc="OPRL query rounds", disable=not progress):
         reward_model, _ = train_bt_reward(dataset, teacher.preference_set(batches), bt_cfg, seed=_int_seed(seed, "oprl", "bt", r), progress=False)
         c1, c2 = pbrl_pairs(dataset, pool, k, rng(seed, "oprl", task, "pool", r))
-        score = disagreement(ensemble_pref_probs(reward_model, dataset, c1, c2, k, chunk_pairs)).numpy()
+        score = disagreement(ensemble_pref_probs(reward_model, dataset, c1, c2, k, chunk_pairs, src=f"OPRL round {r}")).numpy()
         top = np.argsort(-score, kind="stable")[:sched[r]]                  # most disputed first; ties by pool order
         batches.append(teacher.label(c1[top], c2[top], "round", r))
     return teacher.preference_set(batches)
@@ -282,7 +288,8 @@ def oprl_config(preset: str | None = None, # 'smoke' | 'quick' | 'paper' (None: 
     return set_fields(OPRLConfig(preset=fb.preset, queries=q, mr=mr), overrides, OPRL_RULES, f"oprl_config({fb.preset!r})")
 
 def oprl_config_from_dict(d: dict, src: str = "<dict>") -> OPRLConfig:
-    "An `OPRLConfig` from parsed JSON, strictly."
+    "An `OPRLConfig` from parsed JSON, strictly (a file from before `mr.bt.arch` is an MLP)."
+    if isinstance(d, dict) and isinstance(d.get("mr"), dict): d = {**d, "mr": with_arch_fields(d["mr"])}
     return config_from_dict_strict(OPRLConfig, d, OPRL_RULES, src)
 
 # %% ../nbs/12c_queries.ipynb #b90bc0d9
@@ -291,6 +298,41 @@ def _first_difference(a, b, prefix="") -> str | None:
         x, y = getattr(a, f.name), getattr(b, f.name)
         if x != y: return f"{prefix}{f.name}: saved {x!r} vs {y!r}"
     return None
+
+def _oprl_differences(saved, cfg) -> list[str]:    # the query section is fixed once labels are spent (MR checks its own)
+    return [d for d in [_first_difference(saved.queries, cfg.queries, "queries.")] if d]
+
+def check_query_run(cfg,                  # an OPRLConfig or ClarifyConfig (its 'queries' and 'mr' sections)
+                    cfg_file: Path,       # the run's config file, for the messages
+                   ) -> list[int]:
+    "The cross-field rules of an active-query run, checked before it writes anything; returns its label schedule."
+    q, bt = cfg.queries, cfg.mr.bt
+    try: sched = query_schedule(q.budget, q.rounds, q.initial or None)
+    except ConfigError as e: raise ConfigError(f"{cfg_file}: section 'queries': {e}".replace("argument '", "field 'queries.")) from None
+    if q.pool < max(sched[1:], default=0):
+        raise ConfigError(f"{cfg_file}: field 'queries.pool' is {q.pool}, fewer than the {max(sched[1:])} queries of a round "
+                          f"(budget {q.budget}, {q.rounds} rounds); the candidate pool must hold a round's queries")
+    if bt.members < 2:                                  # the rounds rank candidates by the members' disagreement
+        raise ConfigError(f"{cfg_file}: field 'mr.bt.members' is {bt.members}; the disagreement of the query rounds needs at least 2")
+    check_bt_arch(bt, f"{cfg_file} (section 'mr')")
+    return sched
+
+def open_query_folder(out_dir: Path,      # the run's folder
+                      cfg_file: Path,     # its config file (e.g. out_dir/oprl_config.json)
+                      cfg,                # the run's config dataclass
+                      resume: bool,
+                      what: str,          # e.g. 'an OPRL run', for the message
+                      from_dict,          # config file → config (strict)
+                      differences,        # (saved, cfg) → list of the fields a run in progress cannot take
+                     ):
+    "Check an active-query run's folder against this call (a resume only when its config agrees), then write the config."
+    if cfg_file.is_file():
+        if not resume: raise CheckpointError(f"{out_dir}: already holds {what}; resume it (resume=True), or use another folder")
+        saved = from_dict(read_json(cfg_file), str(cfg_file))
+        diff = differences(saved, cfg)
+        if diff: raise ConfigError(f"{cfg_file}: the run does not match the config ({'; '.join(diff)})")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    atomic_write_json(cfg_file, dataclasses.asdict(cfg))
 
 def run_oprl(dataset,                    # an fbpbrl Dataset
              task: str,                  # the task whose reward the teacher and the evaluation use, e.g. 'walker_walk'
@@ -307,15 +349,9 @@ def run_oprl(dataset,                    # an fbpbrl Dataset
     out_dir = Path(out_dir); check_task(task)
     check_rules(cfg, OPRL_RULES, str(out_dir / "oprl_config.json"))
     cfg_file, q_file, q_info = out_dir / "oprl_config.json", out_dir / "queries.npz", out_dir / "queries.json"
-    if cfg_file.is_file():
-        if not resume: raise CheckpointError(f"{out_dir}: already holds an OPRL run; resume it (resume=True), or use another folder")
-        saved = oprl_config_from_dict(read_json(cfg_file), str(cfg_file))
-        diff = _first_difference(saved.queries, cfg.queries, "queries.")
-        if diff: raise ConfigError(f"{cfg_file}: the run does not match the config ({diff})")
-    out_dir.mkdir(parents=True, exist_ok=True)
-    atomic_write_json(cfg_file, dataclasses.asdict(cfg))
     q = cfg.queries
-    sched = query_schedule(q.budget, q.rounds, q.initial or None)
+    sched = check_query_run(cfg, cfg_file)                             # refused before anything is written
+    open_query_folder(out_dir, cfg_file, cfg, resume, "an OPRL run", oprl_config_from_dict, _oprl_differences)
     if resume and q_file.is_file() and q_info.is_file():
         prefs = PreferenceSet.load(q_file, dataset)
         if (prefs.task, prefs.seed, prefs.protocol, len(prefs)) != (task, seed, "oprl", q.budget):
