@@ -18,14 +18,14 @@ from tqdm.auto import tqdm
 
 from .core import rng, torch_generator, atomic_write_json, pick_device, read_json, write_result
 from .config import BTConfig, PRESETS, _device, _ge, _gt, _one_of, check_task
-from .errors import ConfigError, PreferenceError
+from .errors import ConfigError
 from .data import segment_rows
 from .prefs import PreferenceSet, label_stats, pbrl_pairs
 from .bt import train_bt_reward
 from .iql import check_rules, config_from_dict_strict, set_fields
 from .mr import MR_RULES, MRConfig, run_mr, with_arch_fields
 from .queries import (QUERY_RULES, QueryConfig, ScriptedTeacher, _first_difference, _int_seed, check_query_run,
-                            disagreement, ensemble_pref_probs, open_query_folder, oprl_config, query_schedule)
+                            disagreement, ensemble_pref_probs, open_query_folder, oprl_config, query_schedule, saved_queries)
 
 # %% auto #0
 __all__ = ['EMBED_RULES', 'CLARIFY_RULES', 'EMBED_PRESETS', 'SegmentEncoder', 'sq_dist', 'ambiguity_loss', 'quadrilateral_loss',
@@ -335,12 +335,8 @@ def run_clarify(dataset,                    # an fbpbrl Dataset
     q = cfg.queries
     sched = check_query_run(cfg, cfg_file)                             # refused before anything is written
     open_query_folder(out_dir, cfg_file, cfg, resume, "a CLARIFY run", clarify_config_from_dict, _clarify_differences)
-    if resume and q_file.is_file() and q_info.is_file():
-        prefs = PreferenceSet.load(q_file, dataset)
-        if (prefs.task, prefs.seed, prefs.protocol, len(prefs)) != (task, seed, "clarify", q.budget):
-            raise PreferenceError(f"{q_file}: holds {len(prefs)} '{prefs.protocol}' queries for task {prefs.task!r}, seed {prefs.seed}; "
-                                  f"this call's are {q.budget} for {task!r}, seed {seed}; use another folder")
-        info = read_json(q_info)
+    saved = saved_queries(q_file, q_info, dataset, task, seed, "clarify", q.budget) if resume else None
+    if saved: prefs, info = saved
     else:
         t0, rounds = time.perf_counter(), []
         prefs = clarify_queries(dataset, task, q.budget, q.rounds, q.pool, q.segment_len, cfg.embed, cfg.mr.bt, seed, progress,

@@ -27,7 +27,7 @@ from .evaluate import rollout
 from .prefs import check_starts
 from .runs import (Run, load_optims_state, np_rng_from_state, np_rng_state, optims_state, prefixed, read_state,
                          require, set_torch_gen_state, sha256, unprefixed, write_state)
-from .iql import _load_into, check_rules, config_from_dict_strict, mlp, orthogonal_init_, set_fields
+from .iql import _load_into, check_rules, config_from_dict_strict, field_differences, mlp, orthogonal_init_, set_fields
 from .mr import check_prefs_dataset, open_run_folder, prefs_digest
 
 # %% auto #0
@@ -103,8 +103,7 @@ def dppo_config_from_dict(d: dict, src: str = "<dict>") -> DPPOConfig:
 
 def dppo_differences(saved: DPPOConfig, cfg: DPPOConfig) -> list[str]:
     "The fields in which a run's saved config and a resuming config differ, those that may differ aside."
-    return [f"{f.name}: saved {getattr(saved, f.name)!r} vs {getattr(cfg, f.name)!r}" for f in dataclasses.fields(DPPOConfig)
-            if f.name not in DPPO_RESUMABLE + ("preset",) and getattr(saved, f.name) != getattr(cfg, f.name)]
+    return field_differences(saved, cfg, [f.name for f in dataclasses.fields(DPPOConfig)], skip=DPPO_RESUMABLE + ("preset",))
 
 # %% ../nbs/12e_dppo.ipynb #cd2264e9
 class SegmentData:

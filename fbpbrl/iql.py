@@ -25,9 +25,9 @@ from .fb import EnsembleLinear, autocast
 
 # %% auto #0
 __all__ = ['IQL_RULES', 'IQL_PRESETS', 'IQL_RESUMABLE', 'LOG_STD_MIN', 'LOG_STD_MAX', 'IQL_KIND', 'IQLConfig', 'check_rules',
-           'config_from_dict_strict', 'set_fields', 'iql_config', 'iql_config_from_dict', 'expectile_loss',
-           'value_loss', 'q_loss', 'awr_weights', 'awr_actor_loss', 'gaussian_log_prob', 'cosine_lr', 'mlp',
-           'orthogonal_init_', 'IQLPolicy', 'TwinQ', 'ValueNet', 'Transitions', 'IQLAgent', 'save_iql',
+           'config_from_dict_strict', 'set_fields', 'field_differences', 'iql_config', 'iql_config_from_dict',
+           'expectile_loss', 'value_loss', 'q_loss', 'awr_weights', 'awr_actor_loss', 'gaussian_log_prob', 'cosine_lr',
+           'mlp', 'orthogonal_init_', 'IQLPolicy', 'TwinQ', 'ValueNet', 'Transitions', 'IQLAgent', 'save_iql',
            'iql_differences', 'load_iql', 'train_iql']
 
 # %% ../nbs/12a_iql.ipynb #148fd459
@@ -106,6 +106,17 @@ def set_fields(cfg, overrides: dict, rules: dict, src: str = "<override>"):
         d = {**dataclasses.asdict(obj), last: value}
         setattr(obj, last, getattr(_from_dict(type(obj), d, ".".join(path), src), last))
     return check_rules(cfg, rules, src)
+
+def field_differences(saved, cfg,           # two configs of one dataclass
+                      fields=None,          # the field names to compare (None: every field of `saved`'s dataclass)
+                      skip=(),              # names left out (those a resuming run may change)
+                      prefix: str = "",     # put before each name, e.g. 'bt.'
+                      word: str = "saved",  # what the first value is called in the message
+                     ) -> list[str]:
+    "'<prefix><name>: <word> <saved value> vs <cfg value>' for each compared field whose values differ."
+    names = [f.name for f in dataclasses.fields(saved)] if fields is None else list(fields)
+    return [f"{prefix}{n}: {word} {getattr(saved, n)!r} vs {getattr(cfg, n)!r}" for n in names
+            if n not in skip and getattr(saved, n) != getattr(cfg, n)]
 
 def iql_config(preset: str | None = None, # 'smoke' | 'quick' | 'paper' (None: smoke under tests or CI, else quick)
                **overrides,                # field values, e.g. steps=1000
@@ -427,8 +438,7 @@ def save_iql(path,                     # checkpoint folder to create (replaced a
 def iql_differences(saved: IQLConfig, cfg: IQLConfig) -> list[str]:
     "The fields in which a checkpoint's config and a resuming config differ, those that may differ aside."
     free = IQL_RESUMABLE + (("steps",) if cfg.actor_schedule == saved.actor_schedule == "constant" else ())
-    return [f"{f.name}: checkpoint {getattr(saved, f.name)!r} vs {getattr(cfg, f.name)!r}" for f in dataclasses.fields(IQLConfig)
-            if f.name not in free and getattr(saved, f.name) != getattr(cfg, f.name)]
+    return field_differences(saved, cfg, [f.name for f in dataclasses.fields(IQLConfig)], skip=free, word="checkpoint")
 
 def load_iql(path,                      # a folder written by `save_iql`
              cfg: IQLConfig | None = None, # the config to continue with (checked against the saved one)

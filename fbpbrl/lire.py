@@ -27,7 +27,7 @@ from .human_labels import ranked_pairs
 from .losses import logistic_pref_loss, soft_label
 from .bt import RewardEnsemble
 from .mr import check_prefs_dataset, open_run_folder, prefs_digest, relabel_rewards, rescale_rewards
-from .iql import (IQL_RULES, IQLConfig, Transitions, check_rules, config_from_dict_strict, iql_config, iql_differences,
+from .iql import (IQL_RULES, IQLConfig, Transitions, check_rules, config_from_dict_strict, field_differences, iql_config, iql_differences,
                         set_fields, train_iql)
 
 # %% auto #0
@@ -243,10 +243,8 @@ _TEACHER = ("budget", "q", "segment_len", "tie_eps", "noise")
 
 def lire_differences(saved: LiREConfig, cfg: LiREConfig) -> list[str]:
     "What a resuming config changes that a run in progress cannot take: the teacher, the score, the reward model, the relabelling, IQL's training."
-    out = [f"{k}: saved {getattr(saved, k)!r} vs {getattr(cfg, k)!r}" for k in (*_TEACHER, "score", "reward_norm", "relabel_chunk")
-           if getattr(saved, k) != getattr(cfg, k)]
-    out += [f"bt.{f.name}: saved {getattr(saved.bt, f.name)!r} vs {getattr(cfg.bt, f.name)!r}" for f in dataclasses.fields(BTConfig)
-            if getattr(saved.bt, f.name) != getattr(cfg.bt, f.name)]
+    out = field_differences(saved, cfg, (*_TEACHER, "score", "reward_norm", "relabel_chunk"))
+    out += field_differences(saved.bt, cfg.bt, [f.name for f in dataclasses.fields(BTConfig)], prefix="bt.")
     return out + [f"iql.{d}" for d in iql_differences(saved.iql, cfg.iql)]
 
 # %% ../nbs/12d_lire.ipynb #ccd4c59e

@@ -22,7 +22,7 @@ from .envs import split_task
 from .evaluate import reward_sample, rollout
 from .bt import (BT_ARCH_RULES, BTEnsembleConfig, RewardEnsemble, TransformerRewardEnsemble, bt_ensemble_config, relabel_all,
                        require_finite_rewards, train_bt_reward, transition_rewards)
-from .iql import (IQL_RULES, IQLConfig, Transitions, check_rules, config_from_dict_strict, iql_config, iql_differences,
+from .iql import (IQL_RULES, IQLConfig, Transitions, check_rules, config_from_dict_strict, field_differences, iql_config, iql_differences,
                         set_fields, train_iql)
 
 # %% auto #0
@@ -63,10 +63,8 @@ def with_arch_fields(d):    # a parsed config holding a 'bt' section
 
 def mr_differences(saved: MRConfig, cfg: MRConfig) -> list[str]:
     "What a resuming config changes that a run in progress cannot take: the BT section, the relabelling, IQL's training fields."
-    out = [f"bt.{f.name}: saved {getattr(saved.bt, f.name)!r} vs {getattr(cfg.bt, f.name)!r}" for f in dataclasses.fields(BTEnsembleConfig)
-           if getattr(saved.bt, f.name) != getattr(cfg.bt, f.name)]
-    for k in ("reward_norm", "relabel_chunk"):       # the chunk too: batched matmuls of other sizes round differently
-        if getattr(saved, k) != getattr(cfg, k): out.append(f"{k}: saved {getattr(saved, k)!r} vs {getattr(cfg, k)!r}")
+    out = field_differences(saved.bt, cfg.bt, [f.name for f in dataclasses.fields(BTEnsembleConfig)], prefix="bt.")
+    out += field_differences(saved, cfg, ("reward_norm", "relabel_chunk"))   # the chunk too: batched matmuls of other sizes round differently
     return out + [f"iql.{d}" for d in iql_differences(saved.iql, cfg.iql)]
 
 # %% ../nbs/12b_mr.ipynb #1b70e876

@@ -27,7 +27,7 @@ from .evaluate import rollout
 from .prefs import check_starts
 from .runs import (Run, load_optims_state, np_rng_from_state, np_rng_state, optims_state, prefixed, read_state,
                          require, unprefixed, write_state)
-from .iql import _load_into, check_rules, config_from_dict_strict, set_fields
+from .iql import _load_into, check_rules, config_from_dict_strict, field_differences, set_fields
 from .dppo import SegmentData
 from .mr import check_prefs_dataset, open_run_folder, prefs_digest
 
@@ -107,8 +107,7 @@ def oppo_config_from_dict(d: dict, src: str = "<dict>") -> OPPOConfig:
 
 def oppo_differences(saved: OPPOConfig, cfg: OPPOConfig) -> list[str]:
     "The fields in which a run's saved config and a resuming config differ, those that may differ aside."
-    return [f"{f.name}: saved {getattr(saved, f.name)!r} vs {getattr(cfg, f.name)!r}" for f in dataclasses.fields(OPPOConfig)
-            if f.name not in OPPO_RESUMABLE + ("preset",) and getattr(saved, f.name) != getattr(cfg, f.name)]
+    return field_differences(saved, cfg, [f.name for f in dataclasses.fields(OPPOConfig)], skip=OPPO_RESUMABLE + ("preset",))
 
 # %% ../nbs/12g_oppo.ipynb #dc85c199
 def causal_mask(n: int, device=None) -> torch.Tensor:

@@ -29,7 +29,7 @@ from .mr import MR_RULES, MRConfig, check_bt_arch, mr_config, run_mr, with_arch_
 __all__ = ['QUERY_RULES', 'OPRL_RULES', 'QUERY_PRESETS', 'OPRL_IQL_STEPS', 'ScriptedTeacher', 'query_schedule', 'disagreement',
            'ensemble_pref_probs', 'oprl_queries', 'Design', 'greedy_design', 'coverage', 'pair_features',
            'fb_active_queries', 'QueryConfig', 'OPRLConfig', 'oprl_config', 'oprl_config_from_dict', 'check_query_run',
-           'open_query_folder', 'run_oprl']
+           'open_query_folder', 'saved_queries', 'run_oprl']
 
 # %% ../nbs/12c_queries.ipynb #24629cb0
 class ScriptedTeacher:
@@ -334,6 +334,17 @@ def open_query_folder(out_dir: Path,      # the run's folder
     out_dir.mkdir(parents=True, exist_ok=True)
     atomic_write_json(cfg_file, dataclasses.asdict(cfg))
 
+def saved_queries(q_file: Path, q_info: Path, # a query run's queries.npz and queries.json
+                  dataset, task: str, seed: int, protocol: str, budget: int, # what this call would select
+                 ):
+    "(prefs, info) of the queries a resumed run already chose, checked to be this call's; None when none were saved."
+    if not (q_file.is_file() and q_info.is_file()): return None
+    prefs = PreferenceSet.load(q_file, dataset)
+    if (prefs.task, prefs.seed, prefs.protocol, len(prefs)) != (task, seed, protocol, budget):
+        raise PreferenceError(f"{q_file}: holds {len(prefs)} '{prefs.protocol}' queries for task {prefs.task!r}, seed {prefs.seed}; "
+                              f"this call's are {budget} for {task!r}, seed {seed}; use another folder")
+    return prefs, read_json(q_info)
+
 def run_oprl(dataset,                    # an fbpbrl Dataset
              task: str,                  # the task whose reward the teacher and the evaluation use, e.g. 'walker_walk'
              cfg: OPRLConfig,
@@ -352,12 +363,8 @@ def run_oprl(dataset,                    # an fbpbrl Dataset
     q = cfg.queries
     sched = check_query_run(cfg, cfg_file)                             # refused before anything is written
     open_query_folder(out_dir, cfg_file, cfg, resume, "an OPRL run", oprl_config_from_dict, _oprl_differences)
-    if resume and q_file.is_file() and q_info.is_file():
-        prefs = PreferenceSet.load(q_file, dataset)
-        if (prefs.task, prefs.seed, prefs.protocol, len(prefs)) != (task, seed, "oprl", q.budget):
-            raise PreferenceError(f"{q_file}: holds {len(prefs)} '{prefs.protocol}' queries for task {prefs.task!r}, seed {prefs.seed}; "
-                                  f"this call's are {q.budget} for {task!r}, seed {seed}; use another folder")
-        info = read_json(q_info)
+    saved = saved_queries(q_file, q_info, dataset, task, seed, "oprl", q.budget) if resume else None
+    if saved: prefs, info = saved
     else:
         t0 = time.perf_counter()
         prefs = oprl_queries(dataset, task, q.budget, q.rounds, q.pool, q.segment_len, cfg.mr.bt, seed, progress,
