@@ -424,7 +424,7 @@ rule index:
     output: nb="results/executed/index.ipynb"
     log: "results/logs/index.log"
     threads: THREADS
-    params: pm=""
+    params: pm=papermill_args({"figures_dir": "../results/figures"}) if PRESET == "smoke" else ""   # smoke figures: results/figures/
     shell: RUN
 
 rule zeroshot:

@@ -381,9 +381,13 @@ class Layout:
     def result(self, name: str) -> Path:
         "A result file under results/."
         return Path(self.root) / "results" / name
-    def figure(self, name: str) -> Path:
-        "A figure or table under figures/."
-        return Path(self.root) / "figures" / name
+    def figures(self, preset: str) -> Path:
+        """Where the figures and tables of a run at `preset` go: the committed `figures/` for quick and paper runs,
+        `results/figures/` for smoke runs, so that a smoke run never overwrites a committed figure with a smoke plot."""
+        return Path(self.root) / ("results/figures" if preset == "smoke" else "figures")
+    def figure(self, name: str, preset: str) -> Path:
+        "One figure or table of a run at `preset` (see `figures`)."
+        return self.figures(preset) / name
 
 # %% ../nbs/01_config.ipynb #b59258e4
 def save_config(cfg: Config, path): return atomic_write_json(path, config_to_dict(cfg))

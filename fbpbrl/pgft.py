@@ -5,6 +5,7 @@
 # %% ../nbs/13_pgft.ipynb #91ba4be7
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from pathlib import Path
@@ -19,7 +20,7 @@ from .core import atomic_write_json, read_json, rng, seed_everything, set_thread
 from .config import Config, check_config
 from .errors import ConfigError, NonFiniteLoss, NonFiniteState, PreferenceError
 from .runs import Run, load_optim_state, optim_state, require
-from .fb import _OPTIMS, FBAgent, autocast, load_checkpoint, noisy_action, save_checkpoint
+from .fb import _OPTIMS, FBAgent, _check_cfg, autocast, load_checkpoint, noisy_action, save_checkpoint
 from .losses import hb_estimate, margin_loss, pref_logits, pref_loss, project_sphere
 from .data import segment_rows, transition_rows
 from .prefs import check_starts
@@ -119,8 +120,11 @@ def curve_eval(domain: str, task: str, episodes: int, seed: int, next_obs, rewar
 def agent_from_pretrained(ckpt, cfg: Config, device="cpu",
                           restore_optim: bool = True, # continue with the pre-training's Adam states (authors' code); False: fresh
                          ) -> FBAgent:
-    "An agent holding a pre-trained checkpoint's weights, target networks and (by default) F/B/actor Adam states."
-    ck = load_checkpoint(ckpt, cfg, device=device)
+    """An agent holding a pre-trained checkpoint's weights, target networks and (by default) F/B/actor Adam states,
+    that trains under `cfg.fb`. Every FB field must match the checkpoint's except λ (`fb.ortho_coef`): it weighs a term of
+    the fine-tuning loss, not the networks, and PG-FT may set it apart from pre-training's (the paper's λ ablation)."""
+    ck = load_checkpoint(ckpt, device=device)
+    _check_cfg(ck.cfg, dataclasses.replace(cfg, fb=dataclasses.replace(cfg.fb, ortho_coef=ck.cfg.fb.ortho_coef)), Path(ckpt))
     agent = FBAgent(ck.model, cfg.fb, seed=cfg.seed)
     agent.target_f.load_state_dict(ck.agent.target_f.state_dict()); agent.target_b.load_state_dict(ck.agent.target_b.state_dict())
     if restore_optim:                                                     # the same parameter objects: the states fit as they are
@@ -244,6 +248,7 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
     if start == 0: evaluate(0)
     log_every = math.gcd(pg.ckpt_every, 100)      # train.csv period: divides ckpt_every, so a resumed log equals an unbroken one
     window, t0, step = {}, time.perf_counter(), start
+    t_side = 0.0                                  # seconds of this call's in-loop evaluations and checkpoints (not updates)
     with run.loop(start, total, f"PG-FT[{variant}]", progress) as bar:
         for step in range(start + 1, total + 1):
             batch = agent.to_tensors(dataset.sample_transitions(cfg.fb.batch_size, data_rng))
@@ -290,15 +295,20 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
                 bar.set_postfix({k: f"{v / nlog:.3g}" for k, v in window.items() if k in ("fb_loss", "pref_loss", "q_loss")}); window = {}
             do_eval, do_ckpt = step % pg.eval_every == 0 or step == total, step % pg.ckpt_every == 0 or step == total
             if do_eval or do_ckpt: run.check_finite(step, {"model": agent.model, "z*": z_star})
+            t1 = time.perf_counter()
             if do_eval: evaluate(step)            # before the checkpoint: a kill during it resumes before it, no row lost
             if do_ckpt: run.checkpoint(step)
+            t_side += time.perf_counter() - t1
             bar.update(1)
     run.checkpoint(step, "final")
     run.finish(step)
     chosen = {"rule": pg.selection, "step": step if pg.selection == "final" else (best or {}).get("step", step),
               "dir": "final" if pg.selection == "final" or best is None else "selected"}
+    wall = time.perf_counter() - t0
     summary = {"variant": variant, "steps": step, "selection": chosen, "best_heldout": best,
-               "z": current_z().cpu().tolist(), "wall_s": time.perf_counter() - t0}
+               "z": current_z().cpu().tolist(), "wall_s": wall,
+               # this call's updates over their own seconds (evaluations and checkpoints left out): PG-FT's cost per update
+               "updates_per_s": (step - start) / (wall - t_side) if step > start and wall > t_side else None}
     atomic_write_json(out_dir / "summary.json", summary)
     return summary
 
