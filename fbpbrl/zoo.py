@@ -15,8 +15,8 @@ import torch
 from .core import repo_root, rng
 from .config import Config, load_config
 from .errors import CheckpointError, ConfigError
-from .runs import Run, latest_checkpoint, read_manifest, read_state, write_state
-from .fb import CKPT_KIND, FBAgent, FBModel, _load_module, fb_differences, save_checkpoint
+from .runs import Run, latest_checkpoint, load_optims_state, read_manifest, read_state, write_state
+from .fb import _OPTIMS, CKPT_KIND, FBAgent, FBModel, _load_module, fb_differences, save_checkpoint
 
 # %% auto #0
 __all__ = ['ZOO_KIND', 'DTYPES', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo', 'origin', 'use_zoo']
@@ -33,16 +33,18 @@ def export_zoo(ckpt,                      # an FB checkpoint folder (`fb.save_ch
                out,                       # the zoo entry to write, e.g. zoo/walker_quick
                dtype: str = "bfloat16",   # storage dtype of the floating-point weights
                provenance: dict | None = None, # how it was made: command, revision, wall time, data collection
+               optim: bool = True,        # keep the F/B/actor Adam states (float32), which PG-FT continues with
               ) -> Path:
-    "Write the inference-and-targets part of a checkpoint as a compact zoo entry."
+    "Write the inference-and-targets part of a checkpoint (and by default its Adam states) as a compact zoo entry."
     if dtype not in DTYPES: raise ConfigError(f"export_zoo: argument 'dtype' is {dtype!r}; choose one of {sorted(DTYPES)}")
-    st = read_state(ckpt, kind=CKPT_KIND, only=("config.json", "weights.safetensors"))
+    st = read_state(ckpt, kind=CKPT_KIND, only=("config.json", "weights.safetensors") + (("optim.safetensors", "optim.json") if optim else ()))
     if not Path(out).name.startswith(f"{st.config.domain}_"):    # the main job's staleness check finds entries by this name
         raise ConfigError(f"export_zoo: argument 'out' is {out}; name a {st.config.domain} entry '{st.config.domain}_<name>'")
     small = {k: v.to(DTYPES[dtype]) if v.is_floating_point() else v for k, v in st.tensors["weights"].items()}
     meta = {"obs_dim": st.meta["obs_dim"], "action_dim": st.meta["action_dim"], "dtype": dtype,
-            "dataset_fingerprint": (st.meta.get("extra") or {}).get("dataset_fingerprint"), "provenance": provenance or {}}
-    return write_state(out, {"weights": small}, meta, config=st.config, kind=ZOO_KIND, step=st.step)
+            "dataset_fingerprint": (st.meta.get("extra") or {}).get("dataset_fingerprint"), "provenance": provenance or {}, "optim": optim}
+    extra = ({"optim": st.tensors["optim"]}, {"optim": st.json["optim"]}) if optim else ({}, None)   # Adam moments stay float32
+    return write_state(out, {"weights": small, **extra[0]}, meta, config=st.config, kind=ZOO_KIND, step=st.step, json=extra[1])
 
 # %% ../nbs/10a_zoo.ipynb #15dc074c
 def fits(saved: Config, cfg: Config) -> bool:
@@ -74,6 +76,8 @@ def install_zoo(entry,          # a zoo folder (`find_zoo`)
     agent = FBAgent(model, cfg.fb, seed=cfg.seed)
     w, wfile = {k: v.float() if v.is_floating_point() else v for k, v in st.tensors["weights"].items()}, entry / "weights.safetensors"
     _load_module(model, w, "model.", wfile); _load_module(agent.target_f, w, "target_f.", wfile); _load_module(agent.target_b, w, "target_b.", wfile)
+    if st.meta.get("optim"):                  # the pre-training's Adam states, which PG-FT continues with (authors' code)
+        load_optims_state({name: getattr(agent, name) for name in _OPTIMS}, st.tensors["optim"], st.json["optim"], entry)
     agent.step = st.step
     extra = {"dataset_fingerprint": st.meta["dataset_fingerprint"],
              "zoo": {"entry": entry.name, "entry_sha256": read_manifest(entry)["manifest_sha256"], "trained_seed": st.config.seed,
