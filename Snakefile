@@ -241,8 +241,14 @@ rule collect:
     params: pm=pm(base)
     shell: RUN_T
 
-def zoo_files(w):   # zoo/<domain>_*/: a new or changed pre-trained model of this domain reruns its pre-training stage
-    return sorted(str(p.relative_to(ROOT)) for p in (ROOT / "zoo").glob(f"{w.domain}_*/*") if p.is_file())
+def zoo_files(w):
+    "The files of zoo/<domain>_*/ entries trained with this seed: a new or changed one reruns this seed's pre-training stage."
+    out = []
+    for entry in sorted((ROOT / "zoo").glob(f"{w.domain}_*")):
+        try: seed = json.loads((entry / "config.json").read_text()).get("seed")
+        except (OSError, ValueError): seed = None      # unreadable: an input of every seed, whose stage then names the problem
+        if seed is None or str(seed) == str(w.seed): out += [str(p.relative_to(ROOT)) for p in sorted(entry.iterdir()) if p.is_file()]
+    return out
 
 rule pretrain:
     input: code_deps("21_pretrain.ipynb"), "results/data_{domain}_s{seed}.json", zoo_files, nb="nbs/21_pretrain.ipynb"
