@@ -45,7 +45,7 @@ sys.path.insert(0, str(ROOT))
 os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])
 os.environ.setdefault("GOMP_SPINCOUNT", "10000")   # torch's OpenMP threads must not spin-wait when two stages share the cores
 
-try: from fbpbrl.config import PRESETS, DOMAINS, TASKS
+try: from fbpbrl.config import PRESETS, DOMAINS, TASKS, Layout
 except ImportError:           # before the split of fbpbrl.config out of core/envs
     from fbpbrl.core import PRESETS, DOMAINS
     from fbpbrl.envs import TASKS
@@ -430,7 +430,7 @@ rule index:
     output: nb="results/executed/index.ipynb"
     log: "results/logs/index.log"
     threads: THREADS
-    params: pm=papermill_args({"figures_dir": "../results/figures"}) if PRESET == "smoke" else ""   # smoke figures: results/figures/
+    params: pm=papermill_args({"figures_dir": f"../{Layout(ROOT).figures(PRESET).relative_to(ROOT)}"})   # results/figures/ for smoke
     shell: RUN
 
 rule zeroshot:
