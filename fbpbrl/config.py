@@ -161,7 +161,6 @@ PRESETS = {
               "data.rnd_warmup": 2000, "data.rnd_update_every": 10,
               "fb.hidden_f": 256, "fb.hidden_b": 256, "fb.hidden_actor": 256, "fb.batch_size": 256,
               "fb.steps": 15_000, "fb.eval_every": 5_000, "fb.ckpt_every": 2_500, "fb.bf16": False,
-              "fb.lr_b": 1e-4, "fb.lr_actor": 1e-4,   # point mass: 1e-6 is meant for 3M steps, at 15k nothing would move
               "pgft.steps": 1_000, "pgft.eval_every": 500, "pgft.ckpt_every": 500,
               "pgft.lr_z": 1e-2,   # the paper's lr_z × steps (1e-5 × 1M) kept at 1,000 steps: z* can still cross the √d sphere (bench/pgft_zstep.py)
               "bt.steps": 300, "bt.epochs": 2, "bt.batch": 16,

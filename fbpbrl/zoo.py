@@ -19,7 +19,7 @@ from .runs import Run, latest_checkpoint, load_optims_state, read_manifest, read
 from .fb import _OPTIMS, CKPT_KIND, FBAgent, FBModel, _load_module, fb_differences, save_checkpoint
 
 # %% auto #0
-__all__ = ['ZOO_KIND', 'DTYPES', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo', 'origin', 'use_zoo']
+__all__ = ['ZOO_KIND', 'DTYPES', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo', 'origin', 'use_zoo', 'export_run']
 
 # %% ../nbs/10a_zoo.ipynb #60c94444
 ZOO_KIND = "fb-zoo"
@@ -112,3 +112,54 @@ def use_zoo(run_dir,                  # the FB run folder of this stage
         print(f"{run_dir}: held a {have} FB, not the {want} one this run uses; moved to {aside.name}")
     if entry is not None and origin(run_dir) is None: install_zoo(entry, run_dir, cfg)
     return entry
+
+# %% ../nbs/10a_zoo.ipynb #1779e75c
+def export_run(run_dir,                   # a pre-training run folder (`fb.pretrain`, `fbpbrl pretrain`, `24_fb_curves`)
+               out,                       # the entry to write: <zoo>/<domain>_<name>
+               command: str,              # how the run was trained (recorded as provenance)
+               data=None,                 # the run's Dataset: compare the entry's zero-shot returns with the checkpoint's (None: skip)
+               step: int | None = None,   # the checkpoint to ship (None: the latest)
+               dtype: str = "bfloat16",   # storage dtype of the weights
+               about_data: str = "",      # where the data comes from, e.g. the main job's collection
+               curves=None,               # folder of the curve JSON (None: `curves/` beside `out`)
+              ) -> dict:
+    "Ship one checkpoint of a run as a zoo entry with its provenance and its learning curve; returns what was written and the check."
+    from fbpbrl.core import git_revision, read_csv, write_result
+    from fbpbrl.config import TASKS, eval_seed
+    from fbpbrl.evaluate import zero_shot_eval
+    from fbpbrl.fb import load_model
+    run_dir, out = Path(run_dir), Path(out)
+    ck = run_dir / "checkpoints" / f"step_{step:09d}" if step is not None else latest_checkpoint(run_dir)
+    if ck is None or not ck.is_dir(): raise CheckpointError(f"{run_dir}: no checkpoint {'at step ' + str(step) if step is not None else 'to export'}")
+    man = read_manifest(ck); cfg = load_config(ck / "config.json"); at = int(man["step"])
+    tr = read_csv(run_dir / "train.csv") if (run_dir / "train.csv").is_file() else {}
+    ev = read_csv(run_dir / "eval.csv") if (run_dir / "eval.csv").is_file() else {}
+    tr = {k: v[tr["step"] <= at] for k, v in tr.items()} if tr else {}       # the curve up to the shipped step
+    ev = {k: v[ev["step"] <= at] for k, v in ev.items()} if ev else {}
+    wall = float(tr["wall_s"][-1]) if tr and len(tr["wall_s"]) else None
+    rev = git_revision()
+    curve_file = Path(curves) if curves is not None else out.parent / "curves"
+    curve_file = curve_file / f"curve_{run_dir.name}.json"
+    prov = {"command": command, "revision": rev, "updates": at, "of_run_steps": cfg.fb.steps, "train_wall_s": wall,
+            "hardware": f"{os.cpu_count()}-CPU {os.uname().machine}, {cfg.threads} torch thread(s), torch {torch.__version__}",
+            "data": about_data, "curve": os.path.relpath(curve_file, out.absolute().parent.parent)}   # e.g. zoo/curves/<run>.json
+    entry = export_zoo(ck, out, dtype=dtype, provenance=prov)
+    check = {}
+    if data is not None:                       # the compact entry against the checkpoint it came from
+        if data.fingerprint != man["meta"].get("extra", {}).get("dataset_fingerprint"):
+            raise CheckpointError(f"{run_dir}: the dataset given for the check is not the one the run trained on (fingerprint {data.fingerprint[:12]})")
+        import tempfile
+        task_ids = [f"{cfg.domain}_{t}" for t in TASKS[cfg.domain]]
+        with tempfile.TemporaryDirectory() as d:
+            for name, path in ((f"float32", ck), (dtype, install_zoo(entry, Path(d) / "fb", cfg))):
+                r = zero_shot_eval(load_model(path), data, task_ids, cfg.eval.reward_samples, cfg.eval.episodes, eval_seed(cfg.seed, "curve"))
+                check[name] = {t: v["mean"] for t, v in r.items()}
+    size = sum(f.stat().st_size for f in entry.iterdir())
+    rec = {"name": run_dir.name, "domain": cfg.domain, "episodes": cfg.data.episodes, "dataset_fingerprint": man["meta"].get("extra", {}).get("dataset_fingerprint"),
+           "hidden": cfg.fb.hidden_f, "batch": cfg.fb.batch_size, "lr": cfg.fb.lr_f, "lr_b": cfg.fb.lr_b, "bf16": cfg.fb.bf16,
+           "eval": {k: [float(x) for x in v] for k, v in ev.items()},
+           "train": {k: [float(x) for x in tr[k]] for k in ("step", "wall_s", "updates_per_s", "fb_loss", "orth_loss") if k in tr},
+           "train_s": wall, "up_to_step": at, "entry": out.name, "entry_bytes": size, "zoo_check": check}
+    write_result(curve_file, rec, cfg=cfg, wall_time=wall)
+    return {"entry": entry, "bytes": size, "curve": curve_file, "check": check, "provenance": prov}
+
