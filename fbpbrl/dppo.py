@@ -488,7 +488,7 @@ def train_dppo_policy(seg: SegmentData,
             for key, v in metrics.items(): window[key] = window.get(key, 0.0) + v
             if step % cfg.log_every == 0 or step == total:
                 nlog = step - max(start, (step - 1) // cfg.log_every * cfg.log_every)
-                row = {"step": step, "wall_s": round(time.perf_counter() - t0, 3),
+                row = {"step": step, "wall_s": round(run.wall_before + time.perf_counter() - t0, 3),
                        "updates_per_s": round(nlog / max(time.perf_counter() - t_win, 1e-9), 2),
                        **{key: v / nlog for key, v in window.items()}}
                 run.train_log.write(row); window, t_win = {}, time.perf_counter()

@@ -554,7 +554,7 @@ def pretrain(dataset,                     # has obs_dim, action_dim and sample_t
                 if not k.startswith("hb_"): window[k] = window.get(k, 0.0) + v
             if step % log_every == 0:
                 n = log_every if step - start >= log_every else step - start
-                row = {"step": step, "wall_s": round(time.perf_counter() - t0, 3),
+                row = {"step": step, "wall_s": round(run.wall_before + time.perf_counter() - t0, 3),
                        "updates_per_s": round(n / max(time.perf_counter() - t_win, 1e-9), 2),
                        **{k: v / n for k, v in window.items()}, **{k: v for k, v in metrics.items() if k.startswith("hb_")}}
                 run.train_log.write(row); window, t_win = {}, time.perf_counter()

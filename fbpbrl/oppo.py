@@ -471,7 +471,7 @@ def train_oppo(seg: SegmentData,
                 window[f"_{key}_n"] = window.get(f"_{key}_n", 0) + (1 if math.isfinite(v) else 0)
             if step % cfg.log_every == 0 or step == total:
                 nlog = step - max(start, (step - 1) // cfg.log_every * cfg.log_every)
-                row = {"step": step, "wall_s": round(time.perf_counter() - t0, 3),
+                row = {"step": step, "wall_s": round(run.wall_before + time.perf_counter() - t0, 3),
                        "updates_per_s": round(nlog / max(time.perf_counter() - t_win, 1e-9), 2),
                        **{key: (window.get(key, 0.0) / window[f"_{key}_n"] if window[f"_{key}_n"] else math.nan)
                           for key in metrics}}

@@ -291,7 +291,7 @@ def finetune(agent: FBAgent,          # pre-trained agent (see `agent_from_pretr
             for k, v in m.items(): window[k] = window.get(k, 0.0) + float(v)
             if step % log_every == 0 or step == total:
                 nlog = step - max(start, (step - 1) // log_every * log_every)  # steps in this window (never across a resume)
-                run.train_log.write({"step": step, "wall_s": round(time.perf_counter() - t0, 3), **{k: v / nlog for k, v in window.items()}})
+                run.train_log.write({"step": step, "wall_s": round(run.wall_before + time.perf_counter() - t0, 3), **{k: v / nlog for k, v in window.items()}})
                 bar.set_postfix({k: f"{v / nlog:.3g}" for k, v in window.items() if k in ("fb_loss", "pref_loss", "q_loss")}); window = {}
             do_eval, do_ckpt = step % pg.eval_every == 0 or step == total, step % pg.ckpt_every == 0 or step == total
             if do_eval or do_ckpt: run.check_finite(step, {"model": agent.model, "z*": z_star})

@@ -297,13 +297,13 @@ class CsvLog:
                  tb=None,                          # a SummaryWriter: each row's numbers also go there (None: CSV only)
                  tag: str = "",                    # TensorBoard tag prefix, e.g. 'train/'
                 ):
-        self.path, self.fields, self.tb, self.tag = path, None, tb, tag
+        self.path, self.fields, self.tb, self.tag, self.last = path, None, tb, tag, None
         if keep_until is not None and path.is_file():
             with path.open(newline="") as f: rows = list(csv.DictReader(f))
             if rows:
                 self.fields = list(rows[0])
                 rows = [r for r in rows if int(r["step"]) <= keep_until]
-                self._rewrite(rows)
+                self._rewrite(rows); self.last = rows[-1] if rows else None   # the last kept row (a resume's clock reads it)
         elif path.exists(): path.unlink()
 
     def _rewrite(self, rows):
@@ -396,6 +396,8 @@ class Run:
             self.tb = summary_writer_class()(str(tb_dir), purge_step=start + 1 if start else None)
         self.train_log = CsvLog(self.out_dir / "train.csv", keep_until=start if start else None, tb=self.tb, tag="train/")
         self.eval_log = CsvLog(self.out_dir / "eval.csv", keep_until=start if start else None, tb=self.tb, tag="eval/")
+        last = self.train_log.last                                     # the clock goes on over sittings: train.csv's wall_s
+        self.wall_before = float(last["wall_s"]) if last and last.get("wall_s") not in (None, "") else 0.0   # is the run's, not the process's
         return self
 
     def checkpoint(self, step: int, name: str | None = None) -> Path:

@@ -136,7 +136,10 @@ def export_run(run_dir,                   # a pre-training run folder (`fb.pretr
     ev = read_csv(run_dir / "eval.csv") if (run_dir / "eval.csv").is_file() else {}
     tr = {k: v[tr["step"] <= at] for k, v in tr.items()} if tr else {}       # the curve up to the shipped step
     ev = {k: v[ev["step"] <= at] for k, v in ev.items()} if ev else {}
-    wall = float(tr["wall_s"][-1]) if tr and len(tr["wall_s"]) else None
+    if tr and len(tr["wall_s"]) > 1:          # logs from before the clock went on over sittings restart at 0 on each resume
+        w = np.asarray(tr["wall_s"], float)
+        tr["wall_s"] = w + np.r_[0.0, np.cumsum(np.where(np.diff(w) < 0, w[:-1], 0.0))]
+    wall = float(tr["wall_s"][-1]) if tr and len(tr["wall_s"]) else None   # seconds over all sittings, evaluations included
     rev = git_revision()
     curve_file = Path(curves) if curves is not None else out.parent / "curves"
     curve_file = curve_file / f"curve_{run_dir.name}.json"
