@@ -815,4 +815,5 @@ d = { 'settings': { 'branch': 'main',
                             'fbpbrl.zoo.install_zoo': ('zoo.html#install_zoo', 'fbpbrl/zoo.py'),
                             'fbpbrl.zoo.origin': ('zoo.html#origin', 'fbpbrl/zoo.py'),
                             'fbpbrl.zoo.use_zoo': ('zoo.html#use_zoo', 'fbpbrl/zoo.py'),
+                            'fbpbrl.zoo.zoo_readme': ('zoo.html#zoo_readme', 'fbpbrl/zoo.py'),
                             'fbpbrl.zoo.zoo_root': ('zoo.html#zoo_root', 'fbpbrl/zoo.py')}}}

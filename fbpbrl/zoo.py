@@ -19,7 +19,8 @@ from .runs import Run, latest_checkpoint, load_optims_state, read_manifest, read
 from .fb import _OPTIMS, CKPT_KIND, FBAgent, FBModel, _load_module, fb_differences, save_checkpoint
 
 # %% auto #0
-__all__ = ['ZOO_KIND', 'DTYPES', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo', 'origin', 'use_zoo', 'export_run']
+__all__ = ['ZOO_KIND', 'DTYPES', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo', 'origin', 'use_zoo', 'export_run',
+           'zoo_readme']
 
 # %% ../nbs/10a_zoo.ipynb #60c94444
 ZOO_KIND = "fb-zoo"
@@ -164,5 +165,35 @@ def export_run(run_dir,                   # a pre-training run folder (`fb.pretr
            "train": {k: [float(x) for x in tr[k]] for k in ("step", "wall_s", "updates_per_s", "fb_loss", "orth_loss") if k in tr},
            "train_s": wall, "up_to_step": at, "entry": out.name, "entry_bytes": size, "zoo_check": check}
     write_result(curve_file, rec, cfg=cfg, wall_time=wall)
+    zoo_readme(out.parent)
     return {"entry": entry, "bytes": size, "curve": curve_file, "check": check, "provenance": prov}
+
+
+# %% ../nbs/10a_zoo.ipynb #fa006324
+def zoo_readme(root=None) -> Path:
+    "Write <zoo>/README.md: one row per entry (provenance, size, the stored weights' zero-shot returns with the true reward)."
+    from fbpbrl.core import atomic_write_text, read_json
+    root = Path(root) if root is not None else zoo_root()
+    rows = []
+    for mf in sorted(root.glob("*/state.json")):
+        m = read_manifest(mf.parent)
+        if m["kind"] != ZOO_KIND: continue
+        cfg, p = load_config(mf.parent / "config.json"), m["meta"].get("provenance") or {}
+        curve = root.parent / p["curve"] if p.get("curve") else None
+        check = (read_json(curve)["result"].get("zoo_check") or {}) if curve is not None and curve.is_file() else {}
+        stored = next((v for k, v in check.items() if k not in ("fp32", "float32")), None)   # the entry's own weights
+        ret = ("–" if not stored else f"{np.mean([0.0 if v != v else v for v in stored.values()]):.1f} ("
+               + " / ".join(f"{t.split('_', 1)[1]} {'n/a' if v != v else f'{v:.0f}'}" for t, v in stored.items()) + ")")
+        hours = f"{p['train_wall_s'] / 3600:.2f}" if p.get("train_wall_s") else "–"
+        mb = sum(f.stat().st_size for f in mf.parent.iterdir()) / 1e6
+        rows.append(f"| `{mf.parent.name}` | {cfg.domain}, seed {cfg.seed} | {p.get('updates', m['step']):,} | {hours} | {ret} | "
+                    f"{m['meta'].get('dtype', '')} | {mb:.1f} | {str(p.get('revision', ''))[:7]} |")
+    text = ("# Shipped FB models\n\nWritten by `fbpbrl.zoo.zoo_readme` from the entries (`fbpbrl zoo` rewrites it). The main job installs "
+            "an entry when the data it collects has the entry's fingerprint and its FB config matches (`10a_zoo`). Return: FB "
+            "zero-shot with the true reward, 10 episodes, the mean over the domain's tasks (n/a, a task whose z-inference "
+            "sample holds no rewarded state, counts 0), from the stored weights.\n\n"
+            "| entry | domain | updates | training (h) | return: mean (per task) | weights | MB | trained at |\n|---|---|---|---|---|---|---|---|\n"
+            + "\n".join(rows) + "\n")
+    atomic_write_text(root / "README.md", text)
+    return root / "README.md"
 
