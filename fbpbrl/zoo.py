@@ -19,8 +19,8 @@ from .runs import Run, latest_checkpoint, load_optims_state, read_manifest, read
 from .fb import _OPTIMS, CKPT_KIND, FBAgent, FBModel, _load_module, fb_differences, save_checkpoint
 
 # %% auto #0
-__all__ = ['ZOO_KIND', 'DTYPES', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo', 'origin', 'use_zoo', 'export_run',
-           'zoo_readme']
+__all__ = ['ZOO_KIND', 'DTYPES', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo', 'origin', 'use_zoo', 'write_curve',
+           'export_run', 'zoo_readme']
 
 # %% ../nbs/10a_zoo.ipynb #60c94444
 ZOO_KIND = "fb-zoo"
@@ -115,6 +115,37 @@ def use_zoo(run_dir,                  # the FB run folder of this stage
     return entry
 
 # %% ../nbs/10a_zoo.ipynb #1779e75c
+def _checkpoint_at(run_dir: Path, step: int | None) -> Path:
+    ck = run_dir / "checkpoints" / f"step_{step:09d}" if step is not None else latest_checkpoint(run_dir)
+    if ck is None or not ck.is_dir(): raise CheckpointError(f"{run_dir}: no checkpoint {'at step ' + str(step) if step is not None else 'to export'}")
+    return ck
+
+def write_curve(run_dir,                  # a pre-training run folder
+                path,                     # the curve JSON to write, e.g. zoo/curves/curve_<run>.json
+                step: int | None = None,  # up to this checkpoint's step (None: the latest)
+                **extra,                  # more fields of the record (e.g. the entry it belongs to)
+               ) -> dict:
+    "Write a run's learning curve (eval.csv, train.csv's losses and clock, up to `step`) as a result JSON; returns the record."
+    from fbpbrl.core import read_csv, write_result
+    run_dir = Path(run_dir); ck = _checkpoint_at(run_dir, step)
+    man = read_manifest(ck); cfg = load_config(ck / "config.json"); at = int(man["step"])
+    tr = read_csv(run_dir / "train.csv") if (run_dir / "train.csv").is_file() else {}
+    ev = read_csv(run_dir / "eval.csv") if (run_dir / "eval.csv").is_file() else {}
+    tr = {k: v[tr["step"] <= at] for k, v in tr.items()} if tr else {}       # the curve up to that step
+    ev = {k: v[ev["step"] <= at] for k, v in ev.items()} if ev else {}
+    if tr and len(tr["wall_s"]) > 1:          # logs from before the clock went on over sittings restart at 0 on each resume
+        w = np.asarray(tr["wall_s"], float)
+        tr["wall_s"] = w + np.r_[0.0, np.cumsum(np.where(np.diff(w) < 0, w[:-1], 0.0))]
+    wall = float(tr["wall_s"][-1]) if tr and len(tr["wall_s"]) else None   # seconds over all sittings, evaluations included
+    rec = {"name": run_dir.name, "domain": cfg.domain, "episodes": cfg.data.episodes,
+           "dataset_fingerprint": (man["meta"].get("extra") or {}).get("dataset_fingerprint"),
+           "hidden": cfg.fb.hidden_f, "batch": cfg.fb.batch_size, "lr": cfg.fb.lr_f, "lr_b": cfg.fb.lr_b, "bf16": cfg.fb.bf16,
+           "eval": {k: [float(x) for x in v] for k, v in ev.items()},
+           "train": {k: [float(x) for x in tr[k]] for k in ("step", "wall_s", "updates_per_s", "fb_loss", "orth_loss") if k in tr},
+           "train_s": wall, "up_to_step": at, **extra}
+    write_result(path, rec, cfg=cfg, wall_time=wall)
+    return rec
+
 def export_run(run_dir,                   # a pre-training run folder (`fb.pretrain`, `fbpbrl pretrain`, `24_fb_curves`)
                out,                       # the entry to write: <zoo>/<domain>_<name>
                command: str,              # how the run was trained (recorded as provenance)
@@ -125,48 +156,32 @@ def export_run(run_dir,                   # a pre-training run folder (`fb.pretr
                curves=None,               # folder of the curve JSON (None: `curves/` beside `out`)
               ) -> dict:
     "Ship one checkpoint of a run as a zoo entry with its provenance and its learning curve; returns what was written and the check."
-    from fbpbrl.core import git_revision, read_csv, write_result
+    from fbpbrl.core import git_revision
     from fbpbrl.config import TASKS, eval_seed
     from fbpbrl.evaluate import zero_shot_eval
     from fbpbrl.fb import load_model
     run_dir, out = Path(run_dir), Path(out)
-    ck = run_dir / "checkpoints" / f"step_{step:09d}" if step is not None else latest_checkpoint(run_dir)
-    if ck is None or not ck.is_dir(): raise CheckpointError(f"{run_dir}: no checkpoint {'at step ' + str(step) if step is not None else 'to export'}")
-    man = read_manifest(ck); cfg = load_config(ck / "config.json"); at = int(man["step"])
-    tr = read_csv(run_dir / "train.csv") if (run_dir / "train.csv").is_file() else {}
-    ev = read_csv(run_dir / "eval.csv") if (run_dir / "eval.csv").is_file() else {}
-    tr = {k: v[tr["step"] <= at] for k, v in tr.items()} if tr else {}       # the curve up to the shipped step
-    ev = {k: v[ev["step"] <= at] for k, v in ev.items()} if ev else {}
-    if tr and len(tr["wall_s"]) > 1:          # logs from before the clock went on over sittings restart at 0 on each resume
-        w = np.asarray(tr["wall_s"], float)
-        tr["wall_s"] = w + np.r_[0.0, np.cumsum(np.where(np.diff(w) < 0, w[:-1], 0.0))]
-    wall = float(tr["wall_s"][-1]) if tr and len(tr["wall_s"]) else None   # seconds over all sittings, evaluations included
-    rev = git_revision()
-    curve_file = Path(curves) if curves is not None else out.parent / "curves"
-    curve_file = curve_file / f"curve_{run_dir.name}.json"
-    prov = {"command": command, "revision": rev, "updates": at, "of_run_steps": cfg.fb.steps, "train_wall_s": wall,
+    ck = _checkpoint_at(run_dir, step); man = read_manifest(ck); cfg = load_config(ck / "config.json")
+    curve_file = (Path(curves) if curves is not None else out.parent / "curves") / f"curve_{run_dir.name}.json"
+    prov = {"command": command, "revision": git_revision(), "updates": int(man["step"]), "of_run_steps": cfg.fb.steps,
             "hardware": f"{os.cpu_count()}-CPU {os.uname().machine}, {cfg.threads} torch thread(s), torch {torch.__version__}",
             "data": about_data, "curve": os.path.relpath(curve_file, out.absolute().parent.parent)}   # e.g. zoo/curves/<run>.json
-    entry = export_zoo(ck, out, dtype=dtype, provenance=prov)
     check = {}
+    if data is not None and data.fingerprint != (man["meta"].get("extra") or {}).get("dataset_fingerprint"):
+        raise CheckpointError(f"{run_dir}: the dataset given for the check is not the one the run trained on (fingerprint {data.fingerprint[:12]})")
+    rec = write_curve(run_dir, curve_file, man["step"], entry=out.name)          # first: the training wall time it reads
+    entry = export_zoo(ck, out, dtype=dtype, provenance={**prov, "train_wall_s": rec["train_s"]})
     if data is not None:                       # the compact entry against the checkpoint it came from
-        if data.fingerprint != man["meta"].get("extra", {}).get("dataset_fingerprint"):
-            raise CheckpointError(f"{run_dir}: the dataset given for the check is not the one the run trained on (fingerprint {data.fingerprint[:12]})")
         import tempfile
         task_ids = [f"{cfg.domain}_{t}" for t in TASKS[cfg.domain]]
         with tempfile.TemporaryDirectory() as d:
-            for name, path in ((f"float32", ck), (dtype, install_zoo(entry, Path(d) / "fb", cfg))):
+            for name, path in (("float32", ck), (dtype, install_zoo(entry, Path(d) / "fb", cfg))):
                 r = zero_shot_eval(load_model(path), data, task_ids, cfg.eval.reward_samples, cfg.eval.episodes, eval_seed(cfg.seed, "curve"))
                 check[name] = {t: v["mean"] for t, v in r.items()}
     size = sum(f.stat().st_size for f in entry.iterdir())
-    rec = {"name": run_dir.name, "domain": cfg.domain, "episodes": cfg.data.episodes, "dataset_fingerprint": man["meta"].get("extra", {}).get("dataset_fingerprint"),
-           "hidden": cfg.fb.hidden_f, "batch": cfg.fb.batch_size, "lr": cfg.fb.lr_f, "lr_b": cfg.fb.lr_b, "bf16": cfg.fb.bf16,
-           "eval": {k: [float(x) for x in v] for k, v in ev.items()},
-           "train": {k: [float(x) for x in tr[k]] for k in ("step", "wall_s", "updates_per_s", "fb_loss", "orth_loss") if k in tr},
-           "train_s": wall, "up_to_step": at, "entry": out.name, "entry_bytes": size, "zoo_check": check}
-    write_result(curve_file, rec, cfg=cfg, wall_time=wall)
+    write_curve(run_dir, curve_file, man["step"], entry=out.name, entry_bytes=size, zoo_check=check)
     zoo_readme(out.parent)
-    return {"entry": entry, "bytes": size, "curve": curve_file, "check": check, "provenance": prov}
+    return {"entry": entry, "bytes": size, "curve": curve_file, "check": check, "provenance": {**prov, "train_wall_s": rec["train_s"]}}
 
 
 # %% ../nbs/10a_zoo.ipynb #fa006324
