@@ -198,7 +198,7 @@ def zoo_readme(root=None) -> Path:
         check = (read_json(curve)["result"].get("zoo_check") or {}) if curve is not None and curve.is_file() else {}
         stored = next((v for k, v in check.items() if k not in ("fp32", "float32")), None)   # the entry's own weights
         ret = ("–" if not stored else f"{np.mean([0.0 if v != v else v for v in stored.values()]):.1f} ("
-               + " / ".join(f"{t.split('_', 1)[1]} {'n/a' if v != v else f'{v:.0f}'}" for t, v in stored.items()) + ")")
+               + " / ".join(f"{t.split('_', 1)[1].removeprefix('reach_')} {'n/a' if v != v else f'{v:.0f}'}" for t, v in stored.items()) + ")")
         hours = f"{p['train_wall_s'] / 3600:.2f}" if p.get("train_wall_s") else "–"
         mb = sum(f.stat().st_size for f in mf.parent.iterdir()) / 1e6
         rows.append(f"| `{mf.parent.name}` | {cfg.domain}, seed {cfg.seed} | {p.get('updates', m['step']):,} | {hours} | {ret} | "
