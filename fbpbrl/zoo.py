@@ -142,7 +142,8 @@ def write_curve(run_dir,                  # a pre-training run folder
            "hidden": cfg.fb.hidden_f, "batch": cfg.fb.batch_size, "lr": cfg.fb.lr_f, "lr_b": cfg.fb.lr_b, "bf16": cfg.fb.bf16,
            "eval": {k: [float(x) for x in v] for k, v in ev.items()},
            "train": {k: [float(x) for x in tr[k]] for k in ("step", "wall_s", "updates_per_s", "fb_loss", "orth_loss") if k in tr},
-           "train_s": wall, "up_to_step": at, **extra}
+           "train_s": wall, "up_to_step": at,   # train_s: wall clock over all sittings (evaluations, and any pause, included)
+           "median_updates_per_s": float(np.median(tr["updates_per_s"])) if tr and "updates_per_s" in tr else None, **extra}
     write_result(path, rec, cfg=cfg, wall_time=wall)
     return rec
 
@@ -170,7 +171,8 @@ def export_run(run_dir,                   # a pre-training run folder (`fb.pretr
     if data is not None and data.fingerprint != (man["meta"].get("extra") or {}).get("dataset_fingerprint"):
         raise CheckpointError(f"{run_dir}: the dataset given for the check is not the one the run trained on (fingerprint {data.fingerprint[:12]})")
     rec = write_curve(run_dir, curve_file, man["step"], entry=out.name)          # first: the training wall time it reads
-    entry = export_zoo(ck, out, dtype=dtype, provenance={**prov, "train_wall_s": rec["train_s"]})
+    prov.update(train_wall_s=rec["train_s"], median_updates_per_s=rec["median_updates_per_s"])
+    entry = export_zoo(ck, out, dtype=dtype, provenance=prov)
     if data is not None:                       # the compact entry against the checkpoint it came from
         import tempfile
         task_ids = [f"{cfg.domain}_{t}" for t in TASKS[cfg.domain]]
@@ -181,7 +183,7 @@ def export_run(run_dir,                   # a pre-training run folder (`fb.pretr
     size = sum(f.stat().st_size for f in entry.iterdir())
     write_curve(run_dir, curve_file, man["step"], entry=out.name, entry_bytes=size, zoo_check=check)
     zoo_readme(out.parent)
-    return {"entry": entry, "bytes": size, "curve": curve_file, "check": check, "provenance": {**prov, "train_wall_s": rec["train_s"]}}
+    return {"entry": entry, "bytes": size, "curve": curve_file, "check": check, "provenance": prov}
 
 
 # %% ../nbs/10a_zoo.ipynb #fa006324
@@ -200,14 +202,16 @@ def zoo_readme(root=None) -> Path:
         ret = ("–" if not stored else f"{np.mean([0.0 if v != v else v for v in stored.values()]):.1f} ("
                + " / ".join(f"{t.split('_', 1)[1].removeprefix('reach_')} {'n/a' if v != v else f'{v:.0f}'}" for t, v in stored.items()) + ")")
         hours = f"{p['train_wall_s'] / 3600:.2f}" if p.get("train_wall_s") else "–"
+        ups = f"{p['median_updates_per_s']:.1f}" if p.get("median_updates_per_s") else "–"
         mb = sum(f.stat().st_size for f in mf.parent.iterdir()) / 1e6
-        rows.append(f"| `{mf.parent.name}` | {cfg.domain}, seed {cfg.seed} | {p.get('updates', m['step']):,} | {hours} | {ret} | "
+        rows.append(f"| `{mf.parent.name}` | {cfg.domain}, seed {cfg.seed} | {p.get('updates', m['step']):,} | {hours} | {ups} | {ret} | "
                     f"{m['meta'].get('dtype', '')} | {mb:.1f} | {str(p.get('revision', ''))[:7]} |")
     text = ("# Shipped FB models\n\nWritten by `fbpbrl.zoo.zoo_readme` from the entries (`fbpbrl zoo` rewrites it). The main job installs "
             "an entry when the data it collects has the entry's fingerprint and its FB config matches (`10a_zoo`). Return: FB "
             "zero-shot with the true reward, 10 episodes, the mean over the domain's tasks (n/a, a task whose z-inference "
-            "sample holds no rewarded state, counts 0), from the stored weights.\n\n"
-            "| entry | domain | updates | training (h) | return: mean (per task) | weights | MB | trained at |\n|---|---|---|---|---|---|---|---|\n"
+            "sample holds no rewarded state, counts 0), from the stored weights. Training: wall clock over all sittings, "
+            "evaluations and any pause included; the median update rate is the cleaner measure of speed.\n\n"
+            "| entry | domain | updates | training (h) | updates/s (median) | return: mean (per task) | weights | MB | exported at |\n|---|---|---|---|---|---|---|---|---|\n"
             + "\n".join(rows) + "\n")
     atomic_write_text(root / "README.md", text)
     return root / "README.md"
