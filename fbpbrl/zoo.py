@@ -126,8 +126,14 @@ def write_curve(run_dir,                  # a pre-training run folder
                 **extra,                  # more fields of the record (e.g. the entry it belongs to)
                ) -> dict:
     "Write a run's learning curve (eval.csv, train.csv's losses and clock, up to `step`) as a result JSON; returns the record."
-    from fbpbrl.core import read_csv, write_result
-    run_dir = Path(run_dir); ck = _checkpoint_at(run_dir, step)
+    from fbpbrl.core import write_result
+    rec, cfg = _curve_record(Path(run_dir), step)
+    rec.update(extra); write_result(path, rec, cfg=cfg, wall_time=rec["train_s"])
+    return rec
+
+def _curve_record(run_dir: Path, step: int | None):
+    from fbpbrl.core import read_csv
+    ck = _checkpoint_at(run_dir, step)
     man = read_manifest(ck); cfg = load_config(ck / "config.json"); at = int(man["step"])
     tr = read_csv(run_dir / "train.csv") if (run_dir / "train.csv").is_file() else {}
     ev = read_csv(run_dir / "eval.csv") if (run_dir / "eval.csv").is_file() else {}
@@ -143,9 +149,8 @@ def write_curve(run_dir,                  # a pre-training run folder
            "eval": {k: [float(x) for x in v] for k, v in ev.items()},
            "train": {k: [float(x) for x in tr[k]] for k in ("step", "wall_s", "updates_per_s", "fb_loss", "orth_loss") if k in tr},
            "train_s": wall, "up_to_step": at,   # train_s: wall clock over all sittings (evaluations, and any pause, included)
-           "median_updates_per_s": float(np.median(tr["updates_per_s"])) if tr and "updates_per_s" in tr else None, **extra}
-    write_result(path, rec, cfg=cfg, wall_time=wall)
-    return rec
+           "median_updates_per_s": float(np.median(tr["updates_per_s"])) if tr and "updates_per_s" in tr else None}
+    return rec, cfg
 
 def export_run(run_dir,                   # a pre-training run folder (`fb.pretrain`, `fbpbrl pretrain`, `24_fb_curves`)
                out,                       # the entry to write: <zoo>/<domain>_<name>
@@ -157,7 +162,7 @@ def export_run(run_dir,                   # a pre-training run folder (`fb.pretr
                curves=None,               # folder of the curve JSON (None: `curves/` beside `out`)
               ) -> dict:
     "Ship one checkpoint of a run as a zoo entry with its provenance and its learning curve; returns what was written and the check."
-    from fbpbrl.core import git_revision
+    from fbpbrl.core import git_revision, write_result
     from fbpbrl.config import TASKS, eval_seed
     from fbpbrl.evaluate import zero_shot_eval
     from fbpbrl.fb import load_model
@@ -170,7 +175,7 @@ def export_run(run_dir,                   # a pre-training run folder (`fb.pretr
     check = {}
     if data is not None and data.fingerprint != (man["meta"].get("extra") or {}).get("dataset_fingerprint"):
         raise CheckpointError(f"{run_dir}: the dataset given for the check is not the one the run trained on (fingerprint {data.fingerprint[:12]})")
-    rec = write_curve(run_dir, curve_file, man["step"], entry=out.name)          # first: the training wall time it reads
+    rec, _ = _curve_record(run_dir, int(man["step"]))                          # first: the training wall time it reads
     prov.update(train_wall_s=rec["train_s"], median_updates_per_s=rec["median_updates_per_s"])
     entry = export_zoo(ck, out, dtype=dtype, provenance=prov)
     if data is not None:                       # the compact entry against the checkpoint it came from
@@ -181,7 +186,7 @@ def export_run(run_dir,                   # a pre-training run folder (`fb.pretr
                 r = zero_shot_eval(load_model(path), data, task_ids, cfg.eval.reward_samples, cfg.eval.episodes, eval_seed(cfg.seed, "curve"))
                 check[name] = {t: v["mean"] for t, v in r.items()}
     size = sum(f.stat().st_size for f in entry.iterdir())
-    write_curve(run_dir, curve_file, man["step"], entry=out.name, entry_bytes=size, zoo_check=check)
+    write_result(curve_file, {**rec, "entry": out.name, "entry_bytes": size, "zoo_check": check}, cfg=cfg, wall_time=rec["train_s"])
     zoo_readme(out.parent)
     return {"entry": entry, "bytes": size, "curve": curve_file, "check": check, "provenance": prov}
 
