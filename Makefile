@@ -42,7 +42,7 @@ test: install
 # on the Snakefile, through `fbpbrl reproduce`, which first removes the lock left by a killed run (when no other
 # snakemake works here). More seeds and the PG-FT variants: make reproduce SEEDS="0 1 2" VARIANTS=1
 # A dry run: make reproduce ARGS=--dry-run; everything again: make reproduce ARGS=--forceall
-# Pre-train FB even where zoo/ has a model for the data: make reproduce FROM_SCRATCH=1
+# Pre-train FB even where zoo/ has a model for the data (and train the baselines even where zoo/results/ has their result): make reproduce FROM_SCRATCH=1
 # Every table and figure (hours; resumable, in pieces): make reproduce SUITE=full [DOMAINS=walker] [SEEDS="0 1 2"]
 reproduce: $(VENV)/.installed-run
 	$(BIN)/fbpbrl reproduce --preset $(PRESET) --seeds $(SEEDS) --suite $(SUITE) --cores $(CORES) $(if $(DOMAINS),--domains $(DOMAINS)) \

@@ -18,6 +18,7 @@
 #   domains   a subset of the suite's domains, e.g. domains=pointmass (default: all of them)
 #   threads   torch threads per stage (default: 1 on the CPU presets, so `--cores 2` runs two stages at once; 8 on paper)
 #   from_scratch  true: pre-train FB even where zoo/ holds a model trained on the same data with the same FB config
+#                 (and train the baselines even where zoo/results/ holds their result from the same code, data and settings)
 #   baselines true: the baselines join the main job (default: the suite's `baselines`, false for main; asking for
 #             the `baselines` target turns it on too)
 #
@@ -448,7 +449,7 @@ rule sweeps:
 # test covers this rule.
 def baseline_params(w):
     tid = f"{w.domain}_{w.task}"
-    return {"method": w.method, "task_id": tid, "algo": algo(w.domain), "preset": PRESET, "seed": int(w.seed)}
+    return {"method": w.method, "task_id": tid, "algo": algo(w.domain), "preset": PRESET, "seed": int(w.seed), "reuse": not FROM_SCRATCH}
 
 def baseline_deps(w):
     "25_baselines' own imports, and the one baseline module (with what it imports) that this method runs."

@@ -77,7 +77,8 @@ def load_tasks(res: Path,          # a results/ folder
         if seed_of(p) not in use: continue
         rec = read_json(p); r = rec["result"]
         slot = by_task.setdefault(r["task_id"], {}).setdefault(seed_of(p), {"task_id": r["task_id"], "domain": r["domain"], "methods": {}})
-        slot["methods"][r["method"]] = {**r["methods"][r["method"]], "wall_time_s": rec.get("wall_time_s")}
+        slot["methods"][r["method"]] = {**r["methods"][r["method"]], "wall_time_s": rec.get("wall_time_s"),
+                                        "adopted_from": r.get("adopted_from")}   # shipped in zoo/results/ by an earlier checkout
     return {t: by_task[t] for t in sorted(by_task)}, use
 
 def stat(by_task: dict, tid: str, key: str):

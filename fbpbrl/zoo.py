@@ -19,8 +19,8 @@ from .runs import Run, latest_checkpoint, load_optims_state, read_manifest, read
 from .fb import _OPTIMS, CKPT_KIND, FBAgent, FBModel, _load_module, fb_differences, save_checkpoint
 
 # %% auto #0
-__all__ = ['ZOO_KIND', 'DTYPES', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo', 'origin', 'use_zoo', 'write_curve',
-           'export_run', 'zoo_readme']
+__all__ = ['ZOO_KIND', 'DTYPES', 'SHIPPABLE', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo', 'origin', 'use_zoo',
+           'write_curve', 'export_run', 'zoo_readme', 'ship_results', 'results_readme']
 
 # %% ../nbs/10a_zoo.ipynb #60c94444
 ZOO_KIND = "fb-zoo"
@@ -221,3 +221,51 @@ def zoo_readme(root=None) -> Path:
     atomic_write_text(root / "README.md", text)
     return root / "README.md"
 
+
+# %% ../nbs/10a_zoo.ipynb #b6725fef
+SHIPPABLE = ("method", "task_id", "code_sha256", "dataset_fingerprint", "params")   # what a stage compares before adopting
+
+def ship_results(paths,            # result files of finished stages, e.g. results/baseline_mr_walker_stand_s0.json
+                 root=None,        # zoo folder (default `zoo_root()`)
+                ) -> list[Path]:
+    "Copy finished stage results into <zoo>/results/ (a later checkout adopts them instead of training again); returns the copies."
+    from fbpbrl.core import atomic_write_text, read_json
+    from fbpbrl.errors import DataError
+    root = Path(root) if root is not None else zoo_root()
+    paths = [Path(p) for p in paths]
+    if not paths: raise ConfigError("ship_results: no result files given")
+    for p in paths:                                   # every file checked before any is copied
+        rec = read_json(p)
+        r = rec.get("result") if isinstance(rec, dict) else None
+        if not isinstance(r, dict): raise DataError(f"{p}: field 'result' missing: not a result file")
+        gone = next((k for k in SHIPPABLE if k not in r), None)
+        if gone: raise DataError(f"{p}: field 'result.{gone}' missing: only a result that records its code, data and settings can be shipped")
+        if r.get("adopted_from"): raise DataError(f"{p}: field 'result.adopted_from' is {r['adopted_from']!r}: it is a shipped result already")
+        if not isinstance(rec.get("config"), dict): raise DataError(f"{p}: field 'config' missing: not a result file")
+    (root / "results").mkdir(parents=True, exist_ok=True)
+    out = []
+    for p in paths:
+        atomic_write_text(root / "results" / p.name, p.read_text(encoding="utf-8")); out.append(root / "results" / p.name)
+    results_readme(root)
+    return out
+
+def results_readme(root=None) -> Path:
+    "Write <zoo>/results/README.md: one row per shipped result (method, task, seed, return, the run's wall time, where it was made)."
+    from fbpbrl.core import atomic_write_text, read_json
+    root = Path(root) if root is not None else zoo_root()
+    rows = []
+    for f in sorted((root / "results").glob("*.json")):
+        rec = read_json(f); r, c = rec["result"], rec["config"]
+        m = r["methods"][r["method"]]
+        wall = rec.get("wall_time_s")
+        rows.append(f"| `{f.name}` | {r['method']} | {r['task_id']} | {rec.get('seed')} | {c.get('preset')} | "
+                    f"{m['mean']:.1f} ± {m.get('std', float('nan')):.1f} | {'–' if wall is None else f'{wall / 60:.1f}'} | "
+                    f"{str(rec.get('git_revision', ''))[:7]} | {str(rec.get('created', ''))[:10]} |")
+    text = ("# Shipped results\n\nWritten by `fbpbrl.zoo.results_readme` (`fbpbrl ship-results` rewrites it). A stage adopts a file "
+            "here instead of training only when it was made by the same code, on the same data and pairs, with the same settings "
+            "(`25_baselines`); `make reproduce FROM_SCRATCH=1` trains anyway. Return: mean ± std over the evaluation episodes. "
+            "Run: the method's wall clock in its last sitting, on the machine that made it (2 stages at a time on 2 CPU cores).\n\n"
+            "| file | method | task | seed | preset | return | run (min) | made at | date |\n|---|---|---|---|---|---|---|---|---|\n"
+            + "\n".join(rows) + "\n")
+    atomic_write_text(root / "results" / "README.md", text)
+    return root / "results" / "README.md"
