@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import fcntl
 import json
+import math
 import os
 import shlex
 import shutil
@@ -23,8 +24,9 @@ from .config import DOMAINS, PRESETS, Layout, default_preset, get_config, set_fi
 from .errors import ConfigError, FBPbRLError, one_line
 
 # %% auto #0
-__all__ = ['Domain', 'Preset', 'Overrides', 'ShortN', 'COMMANDS', 'snakemake_command', 'reproduce', 'overrides', 'Collect',
-           'Pretrain', 'Prefs', 'Label', 'Cpts', 'Finetune', 'Eval', 'Reproduce', 'Zoo', 'ShipResults', 'parse', 'main']
+__all__ = ['Domain', 'Preset', 'Overrides', 'ShortN', 'COMMANDS', 'snakemake_command', 'reproduce', 'strict_json', 'overrides',
+           'Collect', 'Pretrain', 'Prefs', 'Label', 'Cpts', 'Finetune', 'Eval', 'Reproduce', 'Zoo', 'ShipResults',
+           'parse', 'main']
 
 # %% ../nbs/14_cli.ipynb #55d14afa
 def snakemake_command(preset: str | None = None, # 'smoke' | 'quick' | 'paper' (None: quick, smoke under tests/CI)
@@ -94,6 +96,15 @@ Domain = Literal[DOMAINS]
 Preset = Literal[tuple(sorted(PRESETS))]
 Overrides = Annotated[tuple[str, ...], tyro.conf.UseAppendAction, tyro.conf.arg(metavar="FIELD=VALUE")]
 ShortN = Annotated[bool, tyro.conf.arg(aliases=("-n",))]
+
+def strict_json(obj) -> str:
+    "One line of JSON that every parser reads: NaN and ±inf (a number that does not exist, e.g. FB (GT) with no rewarded state) print as null."
+    def clean(x):
+        if isinstance(x, float) and not math.isfinite(x): return None
+        if isinstance(x, dict): return {k: clean(v) for k, v in x.items()}
+        if isinstance(x, (list, tuple)): return [clean(v) for v in x]
+        return x
+    return json.dumps(clean(obj), allow_nan=False)
 
 def overrides(pairs) -> dict:
     "{field: value} of repeated `--set a.b=v` (v read as JSON, else as text), each checked by `set_field` on a config."
@@ -341,7 +352,7 @@ class Eval(_Command):
         model = api.load(self.model)
         res = api.evaluate(model, self.z, self.task, self.dmc, self.env, self.reward, self.episodes, self.seed, self.data, check_model=not self.any_model)
         if self.out: atomic_write_json(self.out, res)
-        print(json.dumps(res))
+        print(strict_json(res))
 
 @dataclass(kw_only=True)
 class Reproduce(_Command):
@@ -388,7 +399,7 @@ class Zoo(_Command):
             buf = Path(self.data) / "buffer" if (Path(self.data) / "buffer").is_dir() else Path(self.data)
             ds = Dataset.from_episodes(buf, cache_dir=buf.parent / f"cache_e{n}", max_episodes=n)
         res = export_run(self.model, out, self.command, data=ds, step=self.step, dtype=self.dtype, about_data=self.about_data)
-        print(json.dumps({k: str(v) if isinstance(v, Path) else v for k, v in res.items()}))
+        print(strict_json({k: str(v) if isinstance(v, Path) else v for k, v in res.items()}))
 
 @dataclass(kw_only=True)
 class ShipResults(_Command):
@@ -398,7 +409,7 @@ class ShipResults(_Command):
 
     def run(self):
         from fbpbrl.zoo import ship_results
-        print(json.dumps([str(p) for p in ship_results(self.files, self.zoo)]))
+        print(strict_json([str(p) for p in ship_results(self.files, self.zoo)]))
 
 COMMANDS = {"collect": Collect, "pretrain": Pretrain, "prefs": Prefs, "label": Label, "cpts": Cpts, "finetune": Finetune,
             "eval": Eval, "reproduce": Reproduce, "zoo": Zoo, "ship-results": ShipResults}
