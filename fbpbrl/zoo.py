@@ -19,8 +19,8 @@ from .runs import Run, latest_checkpoint, load_optims_state, read_manifest, read
 from .fb import _OPTIMS, CKPT_KIND, FBAgent, FBModel, _load_module, fb_differences, save_checkpoint
 
 # %% auto #0
-__all__ = ['ZOO_KIND', 'DTYPES', 'SHIPPABLE', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo', 'origin', 'use_zoo',
-           'write_curve', 'export_run', 'zoo_readme', 'ship_results', 'results_readme']
+__all__ = ['ZOO_KIND', 'DTYPES', 'SHIPPABLE', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo', 'origin', 'other_data',
+           'use_zoo', 'cpu_model', 'write_curve', 'export_run', 'zoo_readme', 'ship_results', 'results_readme']
 
 # %% ../nbs/10a_zoo.ipynb #60c94444
 ZOO_KIND = "fb-zoo"
@@ -96,6 +96,20 @@ def origin(run_dir) -> str | None:
     z = (read_manifest(ck)["meta"].get("extra") or {}).get("zoo")
     return f"zoo/{z['entry']}@{z.get('entry_sha256', '')[:12]}" if z else "trained"
 
+def other_data(cfg: Config, fingerprint: str, root=None) -> list[Path]:
+    "Entries with this FB config trained on other data; each is named, with both fingerprints (the run pre-trains)."
+    root = Path(root) if root is not None else zoo_root()
+    near = []
+    for mf in sorted(root.glob(f"{cfg.domain}_*/state.json")) if root.is_dir() else []:
+        m = read_manifest(mf.parent)
+        if m["kind"] == ZOO_KIND and fits(load_config(mf.parent / "config.json"), cfg):
+            near.append(mf.parent)
+            hw = (m["meta"].get("provenance") or {}).get("hardware", "?")
+            print(f"{mf.parent}: fits this FB config but was trained on other data (fingerprint {str(m['meta'].get('dataset_fingerprint'))[:12]}…, "
+                  f"this run's {fingerprint[:12]}…; it was made on {hw}). A collection driven by a network (RND) repeats bit for "
+                  "bit only on the same kind of CPU, whose float kernels it ran: so this stage pre-trains here.")
+    return near
+
 def use_zoo(run_dir,                  # the FB run folder of this stage
             cfg: Config,              # its config
             fingerprint: str,         # its dataset's fingerprint
@@ -105,6 +119,7 @@ def use_zoo(run_dir,                  # the FB run folder of this stage
     "Install the fitting zoo entry into `run_dir` (moving aside a folder of the other kind); returns it, or None: pre-train."
     run_dir = Path(run_dir)
     entry = None if from_scratch else find_zoo(cfg, fingerprint, root)
+    if entry is None and not from_scratch: other_data(cfg, fingerprint, root)
     want = f"zoo/{entry.name}@{read_manifest(entry)['manifest_sha256'][:12]}" if entry is not None else "trained"
     have = origin(run_dir)
     if have is not None and have != want:
@@ -115,6 +130,11 @@ def use_zoo(run_dir,                  # the FB run folder of this stage
     return entry
 
 # %% ../nbs/10a_zoo.ipynb #1779e75c
+def cpu_model() -> str:
+    "The CPU's model name (from /proc/cpuinfo; the machine type where there is none)."
+    try: return next(l.split(":", 1)[1].strip() for l in Path("/proc/cpuinfo").read_text().splitlines() if l.startswith("model name"))
+    except (OSError, StopIteration): return os.uname().machine
+
 def _checkpoint_at(run_dir: Path, step: int | None) -> Path:
     ck = run_dir / "checkpoints" / f"step_{step:09d}" if step is not None else latest_checkpoint(run_dir)
     if ck is None or not ck.is_dir(): raise CheckpointError(f"{run_dir}: no checkpoint {'at step ' + str(step) if step is not None else 'to export'}")
@@ -170,7 +190,7 @@ def export_run(run_dir,                   # a pre-training run folder (`fb.pretr
     ck = _checkpoint_at(run_dir, step); man = read_manifest(ck); cfg = load_config(ck / "config.json")
     curve_file = (Path(curves) if curves is not None else out.parent / "curves") / f"curve_{run_dir.name}.json"
     prov = {"command": command, "revision": git_revision(), "updates": int(man["step"]), "of_run_steps": cfg.fb.steps,
-            "hardware": f"{os.cpu_count()}-CPU {os.uname().machine}, {cfg.threads} torch thread(s), torch {torch.__version__}",
+            "hardware": f"{os.cpu_count()}-CPU {os.uname().machine} ({cpu_model()}, torch kernels {torch.backends.cpu.get_cpu_capability()}), {cfg.threads} torch thread(s), torch {torch.__version__}",
             "data": about_data, "curve": os.path.relpath(curve_file, out.absolute().parent.parent)}   # e.g. zoo/curves/<run>.json
     check = {}
     if data is not None and data.fingerprint != (man["meta"].get("extra") or {}).get("dataset_fingerprint"):
