@@ -9,8 +9,10 @@ cd "$(dirname "$0")/.."
 PY=${PY:-.venv/bin/python}
 T=${1:-1}
 export OMP_NUM_THREADS=$T GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-10000}
-echo "# $(date -u +%FT%TZ) $(git rev-parse --short HEAD 2>/dev/null) $(nproc) cores, $T thread(s)"
+echo "# $(date -u +%FT%TZ) $(git rev-parse --short HEAD 2>/dev/null) $(nproc --all) cores, $T thread(s)"
 $PY bench/iql_update.py --presets quick paper --threads "$T" --steps 200
-$PY bench/bt_update.py --presets quick paper --archs mlp transformer --threads "$T" --steps 10 --repeats 3
+$PY bench/bt_update.py --presets quick paper --archs mlp --threads "$T" --steps 10 --repeats 3
+# the transformer reward model is ~30x slower per update than the MLP (8 s at quick sizes): a few updates suffice
+$PY bench/bt_update.py --presets quick paper --archs transformer --threads "$T" --steps 2 --repeats 1
 $PY bench/dppo_update.py --presets quick paper --threads "$T" --steps 30 --pred-steps 5
 $PY bench/oppo_update.py --presets quick paper --threads "$T" --steps 20
