@@ -14,13 +14,14 @@ import torch
 
 from .core import repo_root, rng
 from .config import Config, load_config
-from .errors import CheckpointError, ConfigError
+from .errors import CheckpointError, ConfigError, DataError
 from .runs import Run, latest_checkpoint, load_optims_state, read_manifest, read_state, write_state
 from .fb import _OPTIMS, CKPT_KIND, FBAgent, FBModel, _load_module, fb_differences, save_checkpoint
 
 # %% auto #0
-__all__ = ['ZOO_KIND', 'DTYPES', 'SHIPPABLE', 'zoo_root', 'export_zoo', 'fits', 'find_zoo', 'install_zoo', 'origin', 'other_data',
-           'use_zoo', 'cpu_model', 'write_curve', 'export_run', 'zoo_readme', 'ship_results', 'results_readme']
+__all__ = ['ZOO_KIND', 'DTYPES', 'SHIPPABLE', 'zoo_root', 'export_zoo', 'fits', 'fitting', 'find_zoo', 'install_zoo', 'origin',
+           'other_data', 'use_zoo', 'cpu_model', 'write_curve', 'export_run', 'zoo_readme', 'ship_results',
+           'results_readme']
 
 # %% ../nbs/10a_zoo.ipynb #60c94444
 ZOO_KIND = "fb-zoo"
@@ -52,17 +53,19 @@ def fits(saved: Config, cfg: Config) -> bool:
     "Same domain and every `fb` field equal except the step counts."
     return saved.domain == cfg.domain and not fb_differences(saved, cfg)
 
+def fitting(cfg: Config, root=None):
+    "(entry folder, manifest) of every zoo entry with this domain and FB config, whatever data it was trained on."
+    root = Path(root) if root is not None else zoo_root()
+    for mf in sorted(root.glob("*/state.json")) if root.is_dir() else []:
+        m = read_manifest(mf.parent)
+        if m["kind"] == ZOO_KIND and fits(load_config(mf.parent / "config.json"), cfg): yield mf.parent, m
+
 def find_zoo(cfg: Config,            # the run that would pre-train
              fingerprint: str,       # its dataset's fingerprint
              root=None,              # zoo folder (default `zoo_root()`)
             ) -> Path | None:
     "The zoo entry trained on this data with this FB config, or None."
-    root = Path(root) if root is not None else zoo_root()
-    for mf in sorted(root.glob("*/state.json")) if root.is_dir() else []:
-        m = read_manifest(mf.parent)
-        if m["kind"] == ZOO_KIND and m["meta"].get("dataset_fingerprint") == fingerprint and fits(load_config(mf.parent / "config.json"), cfg):
-            return mf.parent
-    return None
+    return next((e for e, m in fitting(cfg, root) if m["meta"].get("dataset_fingerprint") == fingerprint), None)
 
 # %% ../nbs/10a_zoo.ipynb #0a457a73
 def install_zoo(entry,          # a zoo folder (`find_zoo`)
@@ -98,17 +101,13 @@ def origin(run_dir) -> str | None:
 
 def other_data(cfg: Config, fingerprint: str, root=None) -> list[Path]:
     "Entries with this FB config trained on other data; each is named, with both fingerprints (the run pre-trains)."
-    root = Path(root) if root is not None else zoo_root()
-    near = []
-    for mf in sorted(root.glob(f"{cfg.domain}_*/state.json")) if root.is_dir() else []:
-        m = read_manifest(mf.parent)
-        if m["kind"] == ZOO_KIND and fits(load_config(mf.parent / "config.json"), cfg):
-            near.append(mf.parent)
-            hw = (m["meta"].get("provenance") or {}).get("hardware", "?")
-            print(f"{mf.parent}: fits this FB config but was trained on other data (fingerprint {str(m['meta'].get('dataset_fingerprint'))[:12]}…, "
-                  f"this run's {fingerprint[:12]}…; it was made on {hw}). A collection driven by a network (RND) repeats bit for "
-                  "bit only on the same kind of CPU, whose float kernels it ran: so this stage pre-trains here.")
-    return near
+    near = [(e, m) for e, m in fitting(cfg, root) if m["meta"].get("dataset_fingerprint") != fingerprint]
+    for e, m in near:
+        hw = (m["meta"].get("provenance") or {}).get("hardware", "?")
+        print(f"{e}: fits this FB config but was trained on other data (fingerprint {str(m['meta'].get('dataset_fingerprint'))[:12]}…, "
+              f"this run's {fingerprint[:12]}…; it was made on {hw}). A collection driven by a network (RND) repeats bit for "
+              "bit only on the same kind of CPU, whose float kernels it ran: so this stage pre-trains here.")
+    return [e for e, _ in near]
 
 def use_zoo(run_dir,                  # the FB run folder of this stage
             cfg: Config,              # its config
@@ -250,7 +249,6 @@ def ship_results(paths,            # result files of finished stages, e.g. resul
                 ) -> list[Path]:
     "Copy finished stage results into <zoo>/results/ (a later checkout adopts them instead of training again); returns the copies."
     from fbpbrl.core import atomic_write_text, read_json
-    from fbpbrl.errors import DataError
     root = Path(root) if root is not None else zoo_root()
     paths = [Path(p) for p in paths]
     if not paths: raise ConfigError("ship_results: no result files given")
