@@ -341,12 +341,13 @@ def collect(domain: str,              # one of DOMAINS
             seed: int = 0,
             overrides: dict | None = None, # data.* fields
             progress: bool = False,
+            numerics: str = "portable", # 'portable': the same data on every x86-64 CPU; 'as_is': this process's kernels
            ) -> Path:
     "Collect reward-free episodes into `out` and build their cache; returns `out` (what `pretrain` and `preferences` read)."
     from fbpbrl.collect import collect as _collect
     from fbpbrl.data import Dataset
     cfg = config_for(preset, domain, seed, overrides)
-    out = Path(_collect(domain, algo, steps, out, cfg.data, seed=seed, progress=progress))
+    out = Path(_collect(domain, algo, steps, out, cfg.data, seed=seed, progress=progress, numerics=numerics))
     Dataset.from_episodes(out / "buffer", max_episodes=-(-int(steps) // 1000), progress=progress)   # the cache, now
     return out
 

@@ -169,6 +169,7 @@ class Collect(_Command):
     set: Overrides = ()            # config override, repeatable, e.g. --set data.rnd_hidden=64
     resume: bool = False           # continue (or extend) the collection in --out
     overwrite: bool = False        # delete the collection in --out and start over
+    numerics: Literal["portable", "as_is"] = "portable"   # portable: the same data on every x86-64 CPU (slower); as_is: this CPU's kernels
 
     def run(self):
         from fbpbrl import api
@@ -184,7 +185,7 @@ class Collect(_Command):
                               f"(or to collect more), or --overwrite to start over")
         if self.resume and not held: raise ConfigError(f"--resume: {out} holds no dataset to resume (a typo in --out?)")
         if held and self.overwrite: _remove(out, (out / "collection.json").is_file(), "a dataset folder")
-        print(api.collect(self.domain, out, self.steps, self.algo, cfg.preset, self.seed, ov))
+        print(api.collect(self.domain, out, self.steps, self.algo, cfg.preset, self.seed, ov, numerics=self.numerics))
 
 @dataclass(kw_only=True)
 class Pretrain(_Command):

@@ -7,7 +7,12 @@ from __future__ import annotations
 
 import copy
 import math
+import os
+import platform
 import shutil
+import subprocess
+import sys
+import tempfile
 import time
 from dataclasses import asdict
 from pathlib import Path
@@ -28,8 +33,8 @@ from .data import (EPISODE_LEN, FIELDS, DataError, Dataset, build_cache, episode
                          read_episode, transition_rows, write_episode)
 
 # %% auto #0
-__all__ = ['ALGOS', 'STICKY_MAX_HOLD', 'ExplorerActor', 'ExplorerCritic', 'RunningMoments', 'RNDExplorer', 'EpisodeReplay',
-           'collect']
+__all__ = ['PORTABLE_NUMERICS', 'NUMERICS', 'ALGOS', 'STICKY_MAX_HOLD', 'ExplorerActor', 'ExplorerCritic', 'RunningMoments',
+           'RNDExplorer', 'EpisodeReplay', 'portable_numerics', 'collect']
 
 # %% ../nbs/08_collect.ipynb #377ca752
 def _mlp(inp: int, hidden: int, out: int, layers: int = 2) -> nn.Sequential:
@@ -195,6 +200,61 @@ class EpisodeReplay:
         return {"obs": self.observation[r - 1], "action": self.action[r], "next_obs": self.observation[r],
                 "discount": self.discount[r]}
 
+# %% ../nbs/08_collect.ipynb #e6f35c02
+PORTABLE_NUMERICS = {                   # environment variables each library reads when it loads
+    "ATEN_CPU_CAPABILITY": "default",   # torch: the generic ATen kernels, not the AVX2 / AVX-512 builds
+    "MKL_CBWR": "COMPATIBLE",           # MKL (torch's float GEMM): the code path that gives the same bits on any x86 CPU
+    "ONEDNN_MAX_CPU_ISA": "SSE41",      # oneDNN, wherever torch routes an op to it
+    "NPY_DISABLE_CPU_FEATURES": "X86_V3 X86_V4 AVX512_ICL AVX512_SPR",   # numpy: its x86-64-v2 baseline loops
+    "GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA,-AVX",   # libm (exp, sin, tanh, … of torch and MuJoCo): its SSE2 variants
+    "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",          # one thread: a parallel sum's order depends on the thread count
+}
+NUMERICS = ("portable", "as_is")
+
+def _start_environ() -> dict:
+    "The environment this process was started with (what the libraries read when they loaded); os.environ without /proc."
+    try: raw = Path("/proc/self/environ").read_bytes()
+    except OSError: return dict(os.environ)
+    return dict(kv.split("=", 1) for kv in raw.decode(errors="replace").split("\0") if "=" in kv)
+
+def portable_numerics() -> bool:
+    "Whether this process was started with `PORTABLE_NUMERICS` (and torch runs its generic kernels on one thread)."
+    env = _start_environ()
+    return (all(env.get(k) == v for k, v in PORTABLE_NUMERICS.items()) and torch.get_num_threads() == 1
+            and torch.backends.cpu.get_cpu_capability() == "DEFAULT")
+
+_CHILD_MARK = "FBPBRL_PORTABLE_CHILD"
+_ERRORS = {c.__name__: c for c in (ConfigError, DataError, CheckpointError)}
+
+def _collect_in_child(args: dict) -> Path:
+    "`collect(**args)` in a child Python started with `PORTABLE_NUMERICS`; its error is raised here, with its message."
+    import fbpbrl
+    pkg_root = str(Path(fbpbrl.__file__).resolve().parents[1])      # the child imports this very package
+    env = {**os.environ, **PORTABLE_NUMERICS, _CHILD_MARK: "1",
+           "PYTHONPATH": os.pathsep.join([pkg_root] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])}
+    with tempfile.TemporaryDirectory(prefix="fbpbrl_collect_") as tmp:
+        call, answer = Path(tmp) / "call.json", Path(tmp) / "answer.json"
+        atomic_write_json(call, args)
+        code = "import sys; from fbpbrl.collect import _child_main; _child_main(sys.argv[1], sys.argv[2])"
+        proc = subprocess.run([sys.executable, "-c", code, str(call), str(answer)], env=env)
+        res = read_json(answer) if answer.is_file() else {}
+    if proc.returncode == 0 and res.get("out"): return Path(res["out"])
+    if res.get("error") == "KeyboardInterrupt": raise KeyboardInterrupt
+    if res.get("error") in _ERRORS: raise _ERRORS[res["error"]](res["message"])
+    what = f"{res['error']}: {res['message']}" if res.get("error") else f"exit status {proc.returncode}"
+    raise RuntimeError(f"collect: the child process that collects with portable numerics failed ({what}); "
+                       f"numerics='as_is' collects in this process instead")
+
+def _child_main(call: str, answer: str):
+    "Entry point of the child process of `_collect_in_child`."
+    a = read_json(Path(call)); torch.set_num_threads(1)
+    try:
+        if a["cfg"] is not None: a["cfg"] = DataConfig(**a["cfg"])
+        atomic_write_json(Path(answer), {"out": str(collect(**a))})
+    except BaseException as e:
+        atomic_write_json(Path(answer), {"error": type(e).__name__, "message": str(e)})
+        raise SystemExit(1)
+
 # %% ../nbs/08_collect.ipynb #3a896ad5
 ALGOS = ("random", "sticky", "rnd")
 STICKY_MAX_HOLD = 200     # 'sticky': each uniform random action is held for U{1..200} steps (82% of the maze's cells, measured)
@@ -222,6 +282,8 @@ def collect(domain: str,             # 'walker' | 'cheetah' | 'quadruped' | 'poi
             progress: bool = True,     # tqdm in transitions/s
             task: str | None = None,   # collection task whose reward is stored (default: first paper task of the domain)
             episode_len: int = EPISODE_LEN, # steps per episode; keep 1000 except in tests
+            numerics: str = "portable", # 'portable': the same data on every x86-64 CPU (in a child process unless this
+                                         # one runs with PORTABLE_NUMERICS); 'as_is': this process's float kernels
            ) -> Path:
     "Collect reward-free ExORL episodes into `out_dir` (resuming after the episodes already there); returns `out_dir`."
     if algo not in ALGOS: raise ConfigError(f"collect: argument 'algo' is {algo!r}; choose one of {list(ALGOS)}")
@@ -229,6 +291,7 @@ def collect(domain: str,             # 'walker' | 'cheetah' | 'quadruped' | 'poi
     if not 1 <= episode_len <= EPISODE_LEN: raise ConfigError(f"collect: argument 'episode_len' is {episode_len}; it must be in [1, {EPISODE_LEN}]")
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
         raise ConfigError(f"collect: argument 'steps' is {steps!r}; it must be a positive integer")
+    if numerics not in NUMERICS: raise ConfigError(f"collect: argument 'numerics' is {numerics!r}; choose one of {list(NUMERICS)}")
     cfg = check_config(cfg if cfg is not None else DataConfig(), "collect: cfg")
     task = task or TASKS[domain][0]
     n_episodes, T = max(1, math.ceil(steps / episode_len)), episode_len
@@ -239,14 +302,24 @@ def collect(domain: str,             # 'walker' | 'cheetah' | 'quadruped' | 'poi
     if need > free:
         raise ConfigError(f"collect: argument 'steps' is {steps:,}: {n_episodes:,} episodes and their cache need about "
                           f"{need / 2**30:,.1f} GiB, but {free / 2**30:,.1f} GiB are free under {out}")
+    if numerics == "portable" and not portable_numerics():
+        if os.environ.get(_CHILD_MARK):
+            raise RuntimeError("collect: started with PORTABLE_NUMERICS, yet torch runs its "
+                               f"{torch.backends.cpu.get_cpu_capability()} kernels; numerics='as_is' collects as is")
+        return _collect_in_child(dict(domain=domain, algo=algo, steps=int(steps), out_dir=str(out), cfg=asdict(cfg), seed=seed,
+                                      progress=progress, task=task, episode_len=T, numerics=numerics))
     buf = out / "buffer"; buf.mkdir(parents=True, exist_ok=True)
     lock = hold_folder(out, "another process is collecting into this folder", ConfigError)   # one collector per folder (released on return)
     clean_temp(out, ("buffer",))                                      # what a killed collection left half-written
     info = {"domain": domain, "algo": algo, "task": task, "task_id": f"{domain}_{task}", "seed": seed,
-            "episode_len": T, "explorer": asdict(cfg) if algo == "rnd" else None}
+            "episode_len": T, "explorer": asdict(cfg) if algo == "rnd" else None,
+            "numerics": numerics, "torch_kernels": torch.backends.cpu.get_cpu_capability(), "libc": " ".join(platform.libc_ver())}
     ip = out / "collection.json"
     if ip.is_file():
         old = read_json(ip)
+        if "numerics" not in old:
+            raise DataError(f"{ip}: has no field 'numerics': it was collected before collections recorded their "
+                            f"numerics, with this machine's float kernels; delete it (or collect into another folder)")
         for key, v in info.items():
             if old.get(key) != v:
                 raise DataError(f"{ip}: field '{key}' is {old.get(key)!r} but this call asks for {v!r}; "

@@ -105,8 +105,9 @@ def other_data(cfg: Config, fingerprint: str, root=None) -> list[Path]:
     for e, m in near:
         hw = (m["meta"].get("provenance") or {}).get("hardware", "?")
         print(f"{e}: fits this FB config but was trained on other data (fingerprint {str(m['meta'].get('dataset_fingerprint'))[:12]}…, "
-              f"this run's {fingerprint[:12]}…; it was made on {hw}). A collection driven by a network (RND) repeats bit for "
-              "bit only on the same kind of CPU, whose float kernels it ran: so this stage pre-trains here.")
+              f"this run's {fingerprint[:12]}…; it was made on {hw}). A collection is the same on every x86-64 CPU with "
+              "collect's portable numerics (the default) and the same glibc, MuJoCo, numpy and torch; this entry's data "
+              "was collected otherwise (as_is, on another CPU, or under other versions): so this stage pre-trains here.")
     return [e for e, _ in near]
 
 def use_zoo(run_dir,                  # the FB run folder of this stage
