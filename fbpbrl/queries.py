@@ -356,7 +356,6 @@ def run_oprl(dataset,                    # an fbpbrl Dataset
              progress: bool = True,
             ) -> dict:
     "OPRL end to end: active queries by ensemble disagreement, then the reward model and IQL (MR); writes results.json."
-    t_start = time.perf_counter()
     out_dir = Path(out_dir); check_task(task)
     check_rules(cfg, OPRL_RULES, str(out_dir / "oprl_config.json"))
     cfg_file, q_file, q_info = out_dir / "oprl_config.json", out_dir / "queries.npz", out_dir / "queries.json"
@@ -376,5 +375,7 @@ def run_oprl(dataset,                    # an fbpbrl Dataset
     r = res["result"]
     payload = {**r, "method": "oprl", "methods": {"oprl": {**r["methods"]["mr"], "queries": info}},
                "queries_file": str(q_file), "times": {**r["times"], "queries_s": info["seconds"]}}
-    write_result(out_dir / "results.json", payload, cfg=cfg, seed=seed, wall_time=time.perf_counter() - t_start)
+    # the run's time is its parts' (the query selection, as recorded, and the MR run's record), so calling a finished
+    # run again rewrites the same wall time instead of that call's fraction of a second
+    write_result(out_dir / "results.json", payload, cfg=cfg, seed=seed, wall_time=info["seconds"] + (res.get("wall_time_s") or 0.0))
     return read_json(out_dir / "results.json")
