@@ -73,9 +73,17 @@ def load_tasks(res: Path,          # a results/ folder
     for p in files:
         if seed_of(p) in use:
             r = read_json(p)["result"]; by_task.setdefault(r["task_id"], {})[seed_of(p)] = r
+    collections = {}             # (domain, seed) -> the fingerprint of the data this folder's stages used (data_*.json)
+    for p in Path(res).glob("data_*_s*.json"):
+        r = read_json(p)["result"]; collections[(r.get("domain"), seed_of(p))] = r.get("fingerprint")
     for p in bfiles:             # baseline_<method>_<task>_s<seed>.json: one more method of that task and seed
         if seed_of(p) not in use: continue
         rec = read_json(p); r = rec["result"]
+        want, got = collections.get((r["domain"], seed_of(p))), r.get("dataset_fingerprint")
+        if want and got and want != got:    # one table, one collection: a baseline trained on other data is left out
+            print(f"{p.name}: left out, trained on other data (fingerprint {got[:12]}…) than this folder's "
+                  f"{r['domain']} collection of seed {seed_of(p)} ({want[:12]}…)")
+            continue
         slot = by_task.setdefault(r["task_id"], {}).setdefault(seed_of(p), {"task_id": r["task_id"], "domain": r["domain"], "methods": {}})
         slot["methods"][r["method"]] = {**r["methods"][r["method"]], "wall_time_s": rec.get("wall_time_s"),
                                         "adopted_from": r.get("adopted_from")}   # shipped in zoo/results/ by an earlier checkout
