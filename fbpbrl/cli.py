@@ -405,7 +405,7 @@ class Zoo(_Command):
 @dataclass(kw_only=True)
 class ShipResults(_Command):
     """Ship finished stage results (results/baseline_*.json) into zoo/results/, so that a later checkout adopts them instead of training again (only where the code, data and settings are the same)."""
-    files: tyro.conf.Positional[tuple[Path, ...]]   # the result files
+    files: Annotated[tuple[Path, ...], tyro.conf.Positional, tyro.conf.arg(metavar="FILE [FILE ...]", help_behavior_hint="(required, one or more)")]   # the result files
     zoo: Path | None = None        # the zoo folder (default: this checkout's zoo/)
 
     def run(self):
