@@ -363,6 +363,7 @@ def pretrain(data,                    # what `collect` wrote (or a cache / episo
              cfg: Config | None = None, # the whole config instead of preset, steps, seed and overrides
             ):
     "Reward-free FB pre-training; returns the trained model (`load(out)`)."
+    from fbpbrl.config import eval_seed
     from fbpbrl.evaluate import zero_shot_eval
     from fbpbrl.fb import pretrain as _pretrain
     ds = open_data(data, progress)
@@ -371,7 +372,7 @@ def pretrain(data,                    # what `collect` wrote (or a cache / episo
     seed = cfg.seed
     tasks = [f"{ds.domain}_{t}" for t in TASKS[ds.domain]]
     def eval_fn(model, step):
-        res = zero_shot_eval(model, ds, tasks, cfg.eval.reward_samples, eval_episodes, seed)
+        res = zero_shot_eval(model, ds, tasks, cfg.eval.reward_samples, eval_episodes, eval_seed(seed, "curve"))   # as 24_fb_curves and `fbpbrl zoo`'s check
         return {f"{t}_return": v["mean"] for t, v in res.items()}
     _pretrain(ds, cfg, out, resume=resume, eval_fn=eval_fn if eval_episodes > 0 else None, progress=progress)
     return load(out)
