@@ -376,13 +376,14 @@ class Reproduce(_Command):
 
 @dataclass(kw_only=True)
 class Zoo(_Command):
-    """Ship a pre-training run as a zoo entry (bf16 weights, Adam states, provenance) with its learning curve in zoo/curves/; with --data, compare the entry's zero-shot returns with the checkpoint's."""
+    """Ship a pre-training run as a zoo entry (bf16 weights and Adam states, provenance) with its learning curve in zoo/curves/; with --data, compare the entry's zero-shot returns with the checkpoint's."""
     model: Path                    # the pre-training run folder (`fbpbrl pretrain --out`, runs/curves/<name>)
     out: Path                      # the entry to write: zoo/<domain>_<name>
     command: str                   # how the run was trained (recorded in the entry)
     data: Path | None = None       # the dataset folder it trained on (its first data.episodes episodes, as the run)
     step: int | None = None        # the checkpoint to ship (default: the latest)
     dtype: Literal["bfloat16", "float16", "float32"] = "bfloat16"
+    optim_dtype: Literal["bfloat16", "float32"] = "bfloat16"   # the Adam moments (float32: as trained)
     about_data: str = ""           # where the data comes from (recorded), e.g. "the main job's quick collection, seed 0"
     overwrite: bool = False        # replace an existing entry in --out
 
@@ -399,7 +400,8 @@ class Zoo(_Command):
             n = load_config(ck / "config.json").data.episodes
             buf = Path(self.data) / "buffer" if (Path(self.data) / "buffer").is_dir() else Path(self.data)
             ds = Dataset.from_episodes(buf, cache_dir=buf.parent / f"cache_e{n}", max_episodes=n)
-        res = export_run(self.model, out, self.command, data=ds, step=self.step, dtype=self.dtype, about_data=self.about_data)
+        res = export_run(self.model, out, self.command, data=ds, step=self.step, dtype=self.dtype, optim_dtype=self.optim_dtype,
+                         about_data=self.about_data)
         print(strict_json({k: str(v) if isinstance(v, Path) else v for k, v in res.items()}))
 
 @dataclass(kw_only=True)

@@ -19,9 +19,9 @@ from .runs import Run, latest_checkpoint, load_optims_state, read_manifest, read
 from .fb import _OPTIMS, CKPT_KIND, FBAgent, FBModel, _load_module, fb_differences, save_checkpoint
 
 # %% auto #0
-__all__ = ['ZOO_KIND', 'DTYPES', 'SHIPPABLE', 'zoo_root', 'export_zoo', 'fits', 'fitting', 'find_zoo', 'install_zoo', 'origin',
-           'other_data', 'use_zoo', 'cpu_model', 'write_curve', 'export_run', 'zoo_readme', 'ship_results',
-           'results_readme']
+__all__ = ['ZOO_KIND', 'DTYPES', 'SHIPPABLE', 'zoo_root', 'export_zoo', 'convert_zoo', 'fits', 'fitting', 'find_zoo',
+           'install_zoo', 'origin', 'other_data', 'use_zoo', 'cpu_model', 'write_curve', 'export_run', 'zoo_readme',
+           'ship_results', 'results_readme']
 
 # %% ../nbs/10a_zoo.ipynb #60c94444
 ZOO_KIND = "fb-zoo"
@@ -31,22 +31,42 @@ def zoo_root() -> Path:
     "The repository's `zoo/` folder."
     return repo_root() / "zoo"
 
+def _moments_as(tensors: dict, dtype: str) -> dict:
+    "Adam's moments (parameter-shaped) in `dtype`; the 0-d step counts as they are."
+    return {k: v.to(DTYPES[dtype]) if v.is_floating_point() and v.dim() > 0 else v for k, v in tensors.items()}
+
 def export_zoo(ckpt,                      # an FB checkpoint folder (`fb.save_checkpoint`)
                out,                       # the zoo entry to write, e.g. zoo/walker_quick
                dtype: str = "bfloat16",   # storage dtype of the floating-point weights
                provenance: dict | None = None, # how it was made: command, revision, wall time, data collection
-               optim: bool = True,        # keep the F/B/actor Adam states (float32), which PG-FT continues with
+               optim: bool = True,        # keep the F/B/actor Adam states, which PG-FT continues with
+               optim_dtype: str = "bfloat16", # storage dtype of the Adam moments (step counts stay float32)
               ) -> Path:
     "Write the inference-and-targets part of a checkpoint (and by default its Adam states) as a compact zoo entry."
-    if dtype not in DTYPES: raise ConfigError(f"export_zoo: argument 'dtype' is {dtype!r}; choose one of {sorted(DTYPES)}")
+    for arg, v in (("dtype", dtype), ("optim_dtype", optim_dtype)):
+        if v not in DTYPES: raise ConfigError(f"export_zoo: argument '{arg}' is {v!r}; choose one of {sorted(DTYPES)}")
     st = read_state(ckpt, kind=CKPT_KIND, only=("config.json", "weights.safetensors") + (("optim.safetensors", "optim.json") if optim else ()))
     if not Path(out).name.startswith(f"{st.config.domain}_"):    # the main job's staleness check finds entries by this name
         raise ConfigError(f"export_zoo: argument 'out' is {out}; name a {st.config.domain} entry '{st.config.domain}_<name>'")
     small = {k: v.to(DTYPES[dtype]) if v.is_floating_point() else v for k, v in st.tensors["weights"].items()}
     meta = {"obs_dim": st.meta["obs_dim"], "action_dim": st.meta["action_dim"], "dtype": dtype,
             "dataset_fingerprint": (st.meta.get("extra") or {}).get("dataset_fingerprint"), "provenance": provenance or {}, "optim": optim}
-    extra = ({"optim": st.tensors["optim"]}, {"optim": st.json["optim"]}) if optim else ({}, None)   # Adam moments stay float32
+    extra = ({}, None)
+    if optim:                                  # moments (parameter-shaped) in optim_dtype; the 0-d step counts as they are
+        extra = ({"optim": _moments_as(st.tensors["optim"], optim_dtype)}, {"optim": st.json["optim"]}); meta["optim_dtype"] = optim_dtype
     return write_state(out, {"weights": small, **extra[0]}, meta, config=st.config, kind=ZOO_KIND, step=st.step, json=extra[1])
+
+def convert_zoo(entry,                    # a zoo entry with Adam states
+                out,                      # the entry to write (may be `entry` itself: replaced atomically)
+                optim_dtype: str = "bfloat16", # the new storage dtype of its Adam moments
+               ) -> Path:
+    "Rewrite a zoo entry with its Adam moments in `optim_dtype`; weights, config, step and provenance unchanged."
+    if optim_dtype not in DTYPES: raise ConfigError(f"convert_zoo: argument 'optim_dtype' is {optim_dtype!r}; choose one of {sorted(DTYPES)}")
+    st = read_state(entry, kind=ZOO_KIND)
+    if not st.meta.get("optim"): raise CheckpointError(f"{Path(entry) / 'state.json'}: field 'meta.optim' is false; the entry has no Adam states")
+    tensors = {"weights": st.tensors["weights"], "optim": _moments_as(st.tensors["optim"], optim_dtype)}
+    return write_state(out, tensors, {**st.meta, "optim_dtype": optim_dtype}, config=st.config, kind=ZOO_KIND, step=st.step,
+                       json={"optim": st.json["optim"]})
 
 # %% ../nbs/10a_zoo.ipynb #15dc074c
 def fits(saved: Config, cfg: Config) -> bool:
@@ -81,7 +101,8 @@ def install_zoo(entry,          # a zoo folder (`find_zoo`)
     w, wfile = {k: v.float() if v.is_floating_point() else v for k, v in st.tensors["weights"].items()}, entry / "weights.safetensors"
     _load_module(model, w, "model.", wfile); _load_module(agent.target_f, w, "target_f.", wfile); _load_module(agent.target_b, w, "target_b.", wfile)
     if st.meta.get("optim"):                  # the pre-training's Adam states, which PG-FT continues with (authors' code)
-        load_optims_state({name: getattr(agent, name) for name in _OPTIMS}, st.tensors["optim"], st.json["optim"], entry)
+        moments = {k: v.float() if v.is_floating_point() else v for k, v in st.tensors["optim"].items()}   # back to float32
+        load_optims_state({name: getattr(agent, name) for name in _OPTIMS}, moments, st.json["optim"], entry)
     agent.step = st.step
     extra = {"dataset_fingerprint": st.meta["dataset_fingerprint"],
              "zoo": {"entry": entry.name, "entry_sha256": read_manifest(entry)["manifest_sha256"], "trained_seed": st.config.seed,
@@ -178,6 +199,7 @@ def export_run(run_dir,                   # a pre-training run folder (`fb.pretr
                data=None,                 # the run's Dataset: compare the entry's zero-shot returns with the checkpoint's (None: skip)
                step: int | None = None,   # the checkpoint to ship (None: the latest)
                dtype: str = "bfloat16",   # storage dtype of the weights
+               optim_dtype: str = "bfloat16", # storage dtype of the Adam moments
                about_data: str = "",      # where the data comes from, e.g. the main job's collection
                curves=None,               # folder of the curve JSON (None: `curves/` beside `out`)
               ) -> dict:
@@ -197,7 +219,7 @@ def export_run(run_dir,                   # a pre-training run folder (`fb.pretr
         raise CheckpointError(f"{run_dir}: the dataset given for the check is not the one the run trained on (fingerprint {data.fingerprint[:12]})")
     rec, _ = _curve_record(run_dir, int(man["step"]))                          # first: the training wall time it reads
     prov.update(train_wall_s=rec["train_s"], median_updates_per_s=rec["median_updates_per_s"])
-    entry = export_zoo(ck, out, dtype=dtype, provenance=prov)
+    entry = export_zoo(ck, out, dtype=dtype, provenance=prov, optim_dtype=optim_dtype)
     if data is not None:                       # the compact entry against the checkpoint it came from
         import tempfile
         task_ids = [f"{cfg.domain}_{t}" for t in TASKS[cfg.domain]]
@@ -230,13 +252,13 @@ def zoo_readme(root=None) -> Path:
         ups = f"{p['median_updates_per_s']:.1f}" if p.get("median_updates_per_s") else "–"
         mb = sum(f.stat().st_size for f in mf.parent.iterdir()) / 1e6
         rows.append(f"| `{mf.parent.name}` | {cfg.domain}, seed {cfg.seed} | {p.get('updates', m['step']):,} | {hours} | {ups} | {ret} | "
-                    f"{m['meta'].get('dtype', '')} | {mb:.1f} | {str(p.get('revision', ''))[:7]} |")
+                    f"{m['meta'].get('dtype', '')} / {m['meta'].get('optim_dtype', 'float32') if m['meta'].get('optim') else '–'} | {mb:.1f} | {str(p.get('revision', ''))[:7]} |")
     text = ("# Shipped FB models\n\nWritten by `fbpbrl.zoo.zoo_readme` from the entries (`fbpbrl zoo` rewrites it). The main job installs "
             "an entry when the data it collects has the entry's fingerprint and its FB config matches (`10a_zoo`). Return: FB "
             "zero-shot with the true reward, 10 episodes, the mean over the domain's tasks (n/a, a task whose z-inference "
             "sample holds no rewarded state, counts 0), from the stored weights. Training: wall clock over all sittings, "
             "evaluations and any pause included; the median update rate is the cleaner measure of speed.\n\n"
-            "| entry | domain | updates | training (h) | updates/s (median) | return: mean (per task) | weights | MB | exported at |\n|---|---|---|---|---|---|---|---|---|\n"
+            "| entry | domain | updates | training (h) | updates/s (median) | return: mean (per task) | weights / Adam states | MB | exported at |\n|---|---|---|---|---|---|---|---|---|\n"
             + "\n".join(rows) + "\n")
     atomic_write_text(root / "README.md", text)
     return root / "README.md"
