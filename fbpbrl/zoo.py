@@ -31,6 +31,15 @@ def zoo_root() -> Path:
     "The repository's `zoo/` folder."
     return repo_root() / "zoo"
 
+def _float32(tensors: dict) -> dict:
+    "Floating-point tensors upcast to float32 (the stored weights and Adam moments, on install); others as they are."
+    return {k: v.float() if v.is_floating_point() else v for k, v in tensors.items()}
+
+def _dtype(where: str, arg: str, name: str) -> torch.dtype:
+    "The torch dtype named `name`, or a ConfigError naming the function and argument."
+    if name not in DTYPES: raise ConfigError(f"{where}: argument '{arg}' is {name!r}; choose one of {sorted(DTYPES)}")
+    return DTYPES[name]
+
 def _moments_as(tensors: dict, dtype: str) -> dict:
     "Adam's moments (parameter-shaped) in `dtype`; the 0-d step counts as they are."
     return {k: v.to(DTYPES[dtype]) if v.is_floating_point() and v.dim() > 0 else v for k, v in tensors.items()}
@@ -43,8 +52,7 @@ def export_zoo(ckpt,                      # an FB checkpoint folder (`fb.save_ch
                optim_dtype: str = "bfloat16", # storage dtype of the Adam moments (step counts stay float32)
               ) -> Path:
     "Write the inference-and-targets part of a checkpoint (and by default its Adam states) as a compact zoo entry."
-    for arg, v in (("dtype", dtype), ("optim_dtype", optim_dtype)):
-        if v not in DTYPES: raise ConfigError(f"export_zoo: argument '{arg}' is {v!r}; choose one of {sorted(DTYPES)}")
+    _dtype("export_zoo", "dtype", dtype); _dtype("export_zoo", "optim_dtype", optim_dtype)
     st = read_state(ckpt, kind=CKPT_KIND, only=("config.json", "weights.safetensors") + (("optim.safetensors", "optim.json") if optim else ()))
     if not Path(out).name.startswith(f"{st.config.domain}_"):    # the main job's staleness check finds entries by this name
         raise ConfigError(f"export_zoo: argument 'out' is {out}; name a {st.config.domain} entry '{st.config.domain}_<name>'")
@@ -61,7 +69,7 @@ def convert_zoo(entry,                    # a zoo entry with Adam states
                 optim_dtype: str = "bfloat16", # the new storage dtype of its Adam moments
                ) -> Path:
     "Rewrite a zoo entry with its Adam moments in `optim_dtype`; weights, config, step and provenance unchanged."
-    if optim_dtype not in DTYPES: raise ConfigError(f"convert_zoo: argument 'optim_dtype' is {optim_dtype!r}; choose one of {sorted(DTYPES)}")
+    _dtype("convert_zoo", "optim_dtype", optim_dtype)
     st = read_state(entry, kind=ZOO_KIND)
     if not st.meta.get("optim"): raise CheckpointError(f"{Path(entry) / 'state.json'}: field 'meta.optim' is false; the entry has no Adam states")
     tensors = {"weights": st.tensors["weights"], "optim": _moments_as(st.tensors["optim"], optim_dtype)}
@@ -98,11 +106,10 @@ def install_zoo(entry,          # a zoo folder (`find_zoo`)
     if not fits(st.config, cfg): raise CheckpointError(f"{entry}: trained with another FB config than the run in {run_dir}")
     model = FBModel(st.meta["obs_dim"], st.meta["action_dim"], cfg.fb).to(device)
     agent = FBAgent(model, cfg.fb, seed=cfg.seed)
-    w, wfile = {k: v.float() if v.is_floating_point() else v for k, v in st.tensors["weights"].items()}, entry / "weights.safetensors"
+    w, wfile = _float32(st.tensors["weights"]), entry / "weights.safetensors"
     _load_module(model, w, "model.", wfile); _load_module(agent.target_f, w, "target_f.", wfile); _load_module(agent.target_b, w, "target_b.", wfile)
     if st.meta.get("optim"):                  # the pre-training's Adam states, which PG-FT continues with (authors' code)
-        moments = {k: v.float() if v.is_floating_point() else v for k, v in st.tensors["optim"].items()}   # back to float32
-        load_optims_state({name: getattr(agent, name) for name in _OPTIMS}, moments, st.json["optim"], entry)
+        load_optims_state({name: getattr(agent, name) for name in _OPTIMS}, _float32(st.tensors["optim"]), st.json["optim"], entry)
     agent.step = st.step
     extra = {"dataset_fingerprint": st.meta["dataset_fingerprint"],
              "zoo": {"entry": entry.name, "entry_sha256": read_manifest(entry)["manifest_sha256"], "trained_seed": st.config.seed,
