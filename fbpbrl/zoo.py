@@ -19,9 +19,9 @@ from .runs import Run, latest_checkpoint, load_optims_state, read_manifest, read
 from .fb import _OPTIMS, CKPT_KIND, FBAgent, FBModel, _load_module, fb_differences, save_checkpoint
 
 # %% auto #0
-__all__ = ['ZOO_KIND', 'DTYPES', 'SHIPPABLE', 'zoo_root', 'export_zoo', 'convert_zoo', 'fits', 'fitting', 'find_zoo',
-           'install_zoo', 'origin', 'other_data', 'use_zoo', 'cpu_model', 'write_curve', 'export_run', 'zoo_readme',
-           'ship_results', 'results_readme']
+__all__ = ['ZOO_KIND', 'DTYPES', 'SHIPPABLE', 'SHIPPABLE_CONFIG', 'zoo_root', 'export_zoo', 'convert_zoo', 'fits', 'fitting',
+           'find_zoo', 'install_zoo', 'origin', 'other_data', 'use_zoo', 'cpu_model', 'write_curve', 'export_run',
+           'zoo_readme', 'ship_results', 'results_readme']
 
 # %% ../nbs/10a_zoo.ipynb #60c94444
 ZOO_KIND = "fb-zoo"
@@ -272,7 +272,9 @@ def zoo_readme(root=None) -> Path:
 
 
 # %% ../nbs/10a_zoo.ipynb #b6725fef
-SHIPPABLE = ("method", "task_id", "code_sha256", "dataset_fingerprint", "params")   # what a stage compares before adopting
+SHIPPABLE = ("method", "task_id", "code_sha256", "dataset_fingerprint", "params",   # the result fields a stage compares
+             "eval_seed", "n_eval_episodes")                                       # before adopting (25_baselines)
+SHIPPABLE_CONFIG = ("preset", "seed", "threads", "algo")                              # and the config fields
 
 def ship_results(paths,            # result files of finished stages, e.g. results/baseline_mr_walker_stand_s0.json
                  root=None,        # zoo folder (default `zoo_root()`)
@@ -289,7 +291,10 @@ def ship_results(paths,            # result files of finished stages, e.g. resul
         gone = next((k for k in SHIPPABLE if k not in r), None)
         if gone: raise DataError(f"{p}: field 'result.{gone}' missing: only a result that records its code, data and settings can be shipped")
         if r.get("adopted_from"): raise DataError(f"{p}: field 'result.adopted_from' is {r['adopted_from']!r}: it is a shipped result already")
-        if not isinstance(rec.get("config"), dict): raise DataError(f"{p}: field 'config' missing: not a result file")
+        c = rec.get("config")
+        if not isinstance(c, dict): raise DataError(f"{p}: field 'config' missing: not a result file")
+        gone = next((k for k in SHIPPABLE_CONFIG if k not in c), None)
+        if gone: raise DataError(f"{p}: field 'config.{gone}' missing: only a result that records its code, data and settings can be shipped")
     (root / "results").mkdir(parents=True, exist_ok=True)
     out = []
     for p in paths:
