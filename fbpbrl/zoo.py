@@ -302,6 +302,11 @@ def ship_results(paths,            # result files of finished stages, e.g. resul
     results_readme(root)
     return out
 
+def _short_rev(rev) -> str:
+    "'bdd09ec1b09b-dirty' → 'bdd09ec-dirty': the short revision, keeping the mark of a tree with uncommitted edits."
+    rev = str(rev or "")
+    return rev[:7] + ("-dirty" if rev.endswith("-dirty") else "")
+
 def results_readme(root=None) -> Path:
     "Write <zoo>/results/README.md: one row per shipped result (method, task, seed, return, the run's wall time, where it was made)."
     from fbpbrl.core import atomic_write_text, read_json
@@ -313,7 +318,7 @@ def results_readme(root=None) -> Path:
         wall = rec.get("wall_time_s")
         rows.append(f"| `{f.name}` | {r['method']} | {r['task_id']} | {rec.get('seed')} | {c.get('preset')} | "
                     f"{m['mean']:.1f} ± {m.get('std', float('nan')):.1f} | {'–' if wall is None else f'{wall / 60:.1f}'} | "
-                    f"{str(rec.get('git_revision', ''))[:7]} | {str(rec.get('created', ''))[:10]} |")
+                    f"{_short_rev(rec.get('git_revision'))} | {str(rec.get('created', ''))[:10]} |")
     text = ("# Shipped results\n\nWritten by `fbpbrl.zoo.results_readme` (`fbpbrl ship-results` rewrites it). A stage adopts a file "
             "here instead of training only when it was made by the same code, on the same data and pairs, with the same settings "
             "(`25_baselines`); `make reproduce FROM_SCRATCH=1` trains anyway. Return: mean ± std over the evaluation episodes. "
