@@ -38,13 +38,14 @@ from fbpbrl.fb import load_model
 from fbpbrl.runs import read_state
 
 
-def calibrate(model, ds, task_id: str, episodes: int, seed: int, states: np.ndarray, gamma: float,
-              n_labelled: int = 10_000, every: int = 50) -> dict:
+def calibrate(model, ds, task_id: str, episodes: int, seed: int,
+              b: torch.Tensor,          # n × d float64: B of the fixed dataset states (one per checkpoint)
+              r_true: torch.Tensor,     # n float64: the task's true reward of those states
+              gamma: float, n_labelled: int = 10_000, every: int = 50) -> dict:
     "Q_pred, Q_mc, their ratio, the return and the realizability R² (data, rollout) of one model on one task."
     domain, task = split_task(task_id)
     next_obs, r_lab = reward_sample(ds, task_id, n_labelled, seed)             # the labelled states of the run's own curve evaluation
     z = model.infer_z_from_rewards(next_obs, r_lab)                           # d
-    b = model.backward(states).double()                                        # n × d, dataset states
     w = torch.linalg.solve(b.T @ b / len(b), z.double())                       # Cov_B⁻¹ z: r_z(s) = B(s)·w
     ro = rollout(domain, task, fb_policy(model, z, episodes), n_episodes=episodes, seed=seed, record_states=True)
     obs = torch.as_tensor(ro.observation)                                      # e × (T+1) × obs_dim
@@ -58,19 +59,14 @@ def calibrate(model, ds, task_id: str, episodes: int, seed: int, states: np.ndar
     q_pred = torch.stack([model.q(obs[:, t], act[:, t + 1], z).mean(0).double() for t in starts])   # starts × e
     q_mc = torch.stack([(r_z[:, t + 1:t + 1 + H] * disc).sum(1) for t in starts])                   # starts × e
     # linear realizability of the true reward by B (with a constant), fitted on dataset states
-    r_data = torch.as_tensor(np.asarray(ds.rewards_for(task_id, progress=False)), dtype=torch.float64)
-    idx = torch.as_tensor(STATE_IDX)
     bd = torch.cat([b, torch.ones(len(b), 1, dtype=torch.float64)], 1)
-    fit = torch.linalg.lstsq(bd, r_data[idx][:, None]).solution
+    fit = torch.linalg.lstsq(bd, r_true[:, None]).solution
     def r2(x, y): return float(1 - ((x @ fit).squeeze(1) - y).var() / y.var()) if y.var() > 0 else float("nan")
     br = torch.cat([b_roll, torch.ones(len(b_roll), 1, dtype=torch.float64)], 1).reshape(e, T1, -1)[:, 1:].reshape(-1, bd.shape[1])
     return {"return": ro.mean, "returns": ro.returns.tolist(), "q_pred": float(q_pred.mean()), "q_mc": float(q_mc.mean()),
             "ratio": float(q_pred.mean() / q_mc.mean()), "r_z_rollout": float(r_z[:, 1:].mean()),
-            "r_z_data": float((b @ w).mean()), "r2_data": r2(bd, r_data[idx]),
+            "r_z_data": float((b @ w).mean()), "r2_data": r2(bd, r_true),
             "r2_rollout": r2(br, torch.as_tensor(ro.rewards, dtype=torch.float64).reshape(-1)), "horizon": H}
-
-
-STATE_IDX: np.ndarray = np.zeros(0, np.int64)
 
 
 def main():
@@ -92,9 +88,9 @@ def main():
     run, data = Path(a.run), Path(a.data)
     name = a.name or run.name
     ds = Dataset.from_episodes(data / "buffer", cache_dir=data / "cache", progress=False)
-    global STATE_IDX
-    STATE_IDX = np.sort(np.random.default_rng(0).choice(ds.n_transitions, min(20_000, ds.n_transitions), replace=False))
-    states = np.asarray(ds.observation[ds.rows(STATE_IDX)])
+    idx = np.sort(np.random.default_rng(0).choice(ds.n_transitions, min(20_000, ds.n_transitions), replace=False))
+    states = np.asarray(ds.observation[ds.rows(idx)])                          # n × obs_dim, the fixed dataset states
+    r_true = {}                                                                # task id → n true rewards of those states
     rows = []
     with Timer() as t_all:
         for step in [int(s) for s in a.steps.split(",")]:
@@ -103,9 +99,12 @@ def main():
             cfg = read_state(ck, only=("config.json",)).config
             domain = cfg.domain
             t0 = time.perf_counter()
+            b = model.backward(states).double()                                # n × d
             for task in TASKS[domain]:
                 tid = f"{domain}_{task}"
-                res = calibrate(model, ds, tid, a.episodes, eval_seed(cfg.seed, "curve"), states, cfg.fb.discount,
+                if tid not in r_true:
+                    r_true[tid] = torch.as_tensor(np.asarray(ds.rewards_for(tid, progress=False))[idx], dtype=torch.float64)
+                res = calibrate(model, ds, tid, a.episodes, eval_seed(cfg.seed, "curve"), b, r_true[tid], cfg.fb.discount,
                                 cfg.eval.reward_samples)
                 rows.append({"step": step, "task_id": tid, **res})
             last = rows[-len(TASKS[domain]):]
