@@ -288,13 +288,12 @@ def ship_results(paths,            # result files of finished stages, e.g. resul
         rec = read_json(p)
         r = rec.get("result") if isinstance(rec, dict) else None
         if not isinstance(r, dict): raise DataError(f"{p}: field 'result' missing: not a result file")
-        gone = next((k for k in SHIPPABLE if k not in r), None)
-        if gone: raise DataError(f"{p}: field 'result.{gone}' missing: only a result that records its code, data and settings can be shipped")
-        if r.get("adopted_from"): raise DataError(f"{p}: field 'result.adopted_from' is {r['adopted_from']!r}: it is a shipped result already")
         c = rec.get("config")
         if not isinstance(c, dict): raise DataError(f"{p}: field 'config' missing: not a result file")
-        gone = next((k for k in SHIPPABLE_CONFIG if k not in c), None)
-        if gone: raise DataError(f"{p}: field 'config.{gone}' missing: only a result that records its code, data and settings can be shipped")
+        for part, fields, keys in (("result", r, SHIPPABLE), ("config", c, SHIPPABLE_CONFIG)):
+            gone = next((k for k in keys if k not in fields), None)
+            if gone: raise DataError(f"{p}: field '{part}.{gone}' missing: only a result that records its code, data and settings can be shipped")
+        if r.get("adopted_from"): raise DataError(f"{p}: field 'result.adopted_from' is {r['adopted_from']!r}: it is a shipped result already")
     (root / "results").mkdir(parents=True, exist_ok=True)
     out = []
     for p in paths:
