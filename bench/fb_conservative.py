@@ -1,0 +1,144 @@
+"""Does a value-conservative F stop FB's collapse? FB pre-training with a CQL-style penalty on F's values.
+
+`bench/q_calibration.py` found that the cheetah and quadruped pre-trainings fall because F comes to overvalue what its
+own actor does (F(s, a, z)ᵀz over the discounted reward the actor collects goes from ≈1 to 3.5–4.3), while B keeps
+improving. The standard cure in offline RL is conservatism (CQL, Kumar et al. 2020); for FB it is the
+value-conservative FB of Jeen et al. ("Zero-Shot Reinforcement Learning from Low Quality Data", NeurIPS 2024), which
+penalises Q(s, a, z) = F(s, a, z)ᵀz on actions away from the data. This script adds such a penalty to the FB loss,
+trains on the same data, seed and schedule as a shipped run, and logs the same zero-shot curve (FB with the true
+reward, 10 episodes per task every `--eval-every` updates), so the two curves compare point by point.
+
+The penalty, per ensemble member e, over a sub-batch of m states s with their training z's:
+
+    gap_e = E_s[ logsumexp_k Q_e(s, a_k, z) ] − E_(s,a)∈batch[ Q_e(s, a, z) ],   gap = mean_e gap_e
+
+with the k action samples made of `--uniform` uniform actions in [−1, 1]^A, `--policy` noisy actions of the current
+actor π(s, z), and the dataset action itself (so gap ≥ 0, and gap = 0 only when the data action dominates). The F/B
+loss becomes L_measure + L_ortho + α·gap. α is tuned by dual ascent (`--target`, τ): log α takes an Adam step on
+−α(gap − τ), so α grows while gap > τ and shrinks otherwise, kept within [`--alpha-min`, `--alpha-max`]; a fixed α
+is `--no-lagrange`. The defaults follow the
+authors' published VC-FB config where it carries over (α₀ = 0.01, τ = 50 for their sum over the two ensemble
+members, here 25 per member, half the samples uniform); the sub-batch of m = 32 states and the dual step size are
+choices for a 2-core CPU, stated in the result file.
+
+This is an experiment, not yet a library feature: it swaps the agent class of `fbpbrl.fb` inside this process only.
+α and its optimiser are not saved in checkpoints, so a resumed run restarts them (one sitting is bit-reproducible).
+
+    python bench/fb_conservative.py --data data/cheetah_rnd_quick_s0 --out runs/exp/cheetah_vcfb_s0 --steps 100000
+    python bench/q_calibration.py --run runs/exp/cheetah_vcfb_s0 --data data/cheetah_rnd_quick_s0 --steps 10000,...
+
+It writes `results/vcfb_<run name>.json` (the curve, the penalty's settings, α and gap along training, wall time).
+Nothing is asserted: one seed, 10 episodes per point.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+import torch
+
+import fbpbrl.fb as fb
+from fbpbrl.api import pretrain
+from fbpbrl.core import Timer, read_csv, repo_root, torch_generator, write_result
+
+VC = {}   # the penalty's settings, set by main() before the agent is built
+
+
+class ConservativeFBAgent(fb.FBAgent):
+    "FBAgent whose F/B loss adds α·gap (see the module docstring); α by dual ascent towards gap = τ."
+    def __init__(self, model, cfg, seed: int = 0):
+        super().__init__(model, cfg, seed)
+        self.vc = dict(VC)
+        self.vc_gen = torch_generator(seed, "vc-fb-actions", device=self.device)   # its own stream: the base agent's draws are unchanged
+        self.log_alpha = torch.tensor(math.log(self.vc["alpha"]), device=self.device, requires_grad=True)
+        self.opt_alpha = torch.optim.Adam([self.log_alpha], lr=self.vc["alpha_lr"])
+        self._gap = None
+
+    def alpha(self) -> torch.Tensor: return self.log_alpha.detach().exp()
+
+    def conservative_gap(self, batch: dict, z: torch.Tensor, f_data: torch.Tensor) -> torch.Tensor:
+        "gap = mean_e (E_s logsumexp_k Q_e(s, a_k, z) − E Q_e(s, a_data, z)), with gradients into F."
+        cfg, model = self.cfg, self.model
+        m, n_u, n_p = self.vc["states"], self.vc["uniform"], self.vc["policy"]
+        obs, act = batch["obs"][:m], batch["action"][:m]                               # m × obs_dim, m × A (the batch is already a random draw)
+        zs = z[:m]                                                                     # m × d
+        A = act.shape[1]
+        with torch.no_grad():
+            with fb.autocast(self.device, cfg.bf16):
+                pi = model.actor_net(obs.repeat_interleave(n_p, 0), zs.repeat_interleave(n_p, 0))
+            a_pi = fb.noisy_action(pi.float(), cfg.actor_noise, cfg.actor_noise_clip, self.vc_gen)    # m·n_p × A
+            a_u = torch.rand(m * n_u, A, generator=self.vc_gen, device=self.device) * 2 - 1          # m·n_u × A
+        k = n_u + n_p
+        a = torch.cat([a_u.view(m, n_u, A), a_pi.view(m, n_p, A)], 1).view(m * k, A)             # m·k × A
+        with fb.autocast(self.device, cfg.bf16):
+            f = model.f_net(obs.repeat_interleave(k, 0), a, zs.repeat_interleave(k, 0))            # ens × m·k × d
+        q_s = (f.float().view(f.shape[0], m, k, -1) * zs[None, :, None]).sum(-1)                  # ens × m × k
+        q_data = (f_data * z).sum(-1)                                                           # ens × n, Q at the dataset actions
+        q_all = torch.cat([q_s, q_data[:, :m, None]], -1)                                         # ens × m × (k+1): the data action is a sample too
+        return (torch.logsumexp(q_all, -1).mean(1) - q_data.mean(1)).mean()
+
+    def fb_losses(self, batch, z, b_next=None):
+        out = super().fb_losses(batch, z, b_next)
+        gap = self.conservative_gap(batch, z, out["f"])
+        out["loss"] = out["loss"] + self.alpha() * gap
+        out["metrics"]["vc_gap"] = gap.detach()
+        self._gap = gap.detach()
+        return out
+
+    def update(self, batch, diagnostics: bool = False) -> dict:
+        metrics = super().update(batch, diagnostics)
+        if self.vc["lagrange"]:                       # dual ascent on log α: α ↑ while gap > τ
+            loss = -self.log_alpha.exp() * (self._gap - self.vc["target"])
+            self.opt_alpha.zero_grad(set_to_none=True); loss.backward(); self.opt_alpha.step()
+            with torch.no_grad(): self.log_alpha.clamp_(math.log(self.vc["alpha_min"]), math.log(self.vc["alpha_max"]))
+        metrics["vc_alpha"] = float(self.alpha())
+        return metrics
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--data", required=True, help="what `fbpbrl collect` wrote, e.g. data/cheetah_rnd_quick_s0")
+    p.add_argument("--out", required=True, help="run folder (resumed when it has a checkpoint)")
+    p.add_argument("--steps", type=int, default=100_000)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--preset", default="quick")
+    p.add_argument("--threads", type=int, default=1)
+    p.add_argument("--eval-every", type=int, default=10_000)
+    p.add_argument("--ckpt-every", type=int, default=2_500)
+    p.add_argument("--episodes", type=int, default=10, help="zero-shot evaluation episodes per task and point")
+    p.add_argument("--states", type=int, default=32, help="m: states of the batch the penalty is computed on")
+    p.add_argument("--uniform", type=int, default=4, help="uniform action samples per state")
+    p.add_argument("--policy", type=int, default=3, help="noisy actor action samples per state")
+    p.add_argument("--alpha", type=float, default=0.01, help="α (initial α with the dual ascent)")
+    p.add_argument("--target", type=float, default=25.0, help="τ: the gap the dual ascent aims at (per ensemble member)")
+    p.add_argument("--alpha-lr", type=float, default=1e-3, help="Adam step size of log α")
+    p.add_argument("--alpha-min", type=float, default=1e-3, help="floor of α: without one, the early steps (gap < τ) drive α towards 0 and it takes as long to come back")
+    p.add_argument("--alpha-max", type=float, default=1e3)
+    p.add_argument("--no-lagrange", action="store_true", help="keep α fixed")
+    a = p.parse_args()
+    VC.update(states=a.states, uniform=a.uniform, policy=a.policy, alpha=a.alpha, target=a.target, alpha_lr=a.alpha_lr,
+              alpha_min=a.alpha_min, alpha_max=a.alpha_max, lagrange=not a.no_lagrange)
+    fb.FBAgent = ConservativeFBAgent              # `fbpbrl.fb.pretrain` and `load_checkpoint` build the agent through this name
+    out = Path(a.out)
+    overrides = {"threads": a.threads, "fb.eval_every": a.eval_every, "fb.ckpt_every": a.ckpt_every}
+    with Timer() as t:
+        pretrain(a.data, out, preset=a.preset, steps=a.steps, seed=a.seed, overrides=overrides, resume=True,
+                 eval_episodes=a.episodes, progress=True)
+    ev, tr = read_csv(out / "eval.csv"), read_csv(out / "train.csv")          # {column: array}
+    keep = ("step", "wall_s", "fb_loss", "q", "vc_gap", "vc_alpha", "updates_per_s")
+    train = {k: tr[k].tolist() for k in keep if k in tr}
+    eval_ = {k: v.tolist() for k, v in ev.items()}
+    tasks = [k for k in ev if k.endswith("_return")]
+    means = [float(sum(ev[k][i] for k in tasks) / len(tasks)) for i in range(len(ev["step"]))]
+    name = out.name
+    write_result(repo_root() / "results" / f"vcfb_{name}.json",
+                 {"name": name, "run": str(out), "data": a.data, "penalty": {**VC, "k": a.uniform + a.policy + 1},
+                  "eval": eval_, "eval_mean": means, "train": train, "eval_episodes": a.episodes},
+                 cfg={"preset": a.preset, "seed": a.seed, "steps": a.steps, "threads": a.threads}, seed=a.seed,
+                 wall_time=t.seconds)
+    for step, m in zip(ev["step"], means): print(f"step {int(step):>7}: FB (GT) mean {m:.1f}")
+
+
+if __name__ == "__main__":
+    main()
