@@ -26,6 +26,7 @@ This is an experiment, not yet a library feature: it swaps the agent class of `f
 
     python bench/fb_conservative.py --data data/cheetah_rnd_quick_s0 --out runs/exp/cheetah_vcfb_s0 --steps 100000
     python bench/q_calibration.py --run runs/exp/cheetah_vcfb_s0 --data data/cheetah_rnd_quick_s0 --steps 10000,...
+    python bench/fb_conservative.py --plot results/vcfb_cheetah_vcfb_s0.json zoo/curves/curve_cheetah_quick_s0.json
 
 It writes `results/vcfb_<run name>.json` (the curve, the penalty's settings, α and gap along training, wall time).
 Nothing is asserted: one seed, 10 episodes per point.
@@ -96,10 +97,43 @@ class ConservativeFBAgent(fb.FBAgent):
         return metrics
 
 
+def plot_curves(paths: list, out: Path) -> Path:
+    "FB (GT) curves of several result files (per task and their mean), and α and the gap of the VC-FB ones."
+    import matplotlib; matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from fbpbrl.core import read_json
+    recs = [(Path(p), read_json(p)["result"]) for p in paths]
+    tasks = sorted({k for _, r in recs for k in r["eval"] if k.endswith("_return")})
+    vc = [(p, r) for p, r in recs if "vc_alpha" in r.get("train", {})]
+    fig, axes = plt.subplots(1, len(tasks) + 1 + (1 if vc else 0), figsize=(3.2 * (len(tasks) + 2), 3), squeeze=False)
+    axes = axes[0]
+    for p, r in recs:
+        label = r.get("name", p.stem) + (" (VC-FB)" if "penalty" in r else "")
+        step = np.asarray(r["eval"]["step"]) / 1e3
+        have = [t for t in tasks if t in r["eval"]]
+        for ax, t in zip(axes, tasks):
+            if t in r["eval"]: ax.plot(step, r["eval"][t], marker=".", label=label)
+        axes[len(tasks)].plot(step, np.mean([r["eval"][t] for t in have], 0), marker=".", label=label)
+    for ax, t in zip(axes, tasks + ["mean over tasks"]):
+        ax.set_title(t.removesuffix("_return"), fontsize=9); ax.set_xlabel("updates (×1000)"); ax.grid(alpha=0.3)
+    axes[0].set_ylabel("FB (GT) return, 10 episodes"); axes[len(tasks)].legend(fontsize=7)
+    if vc:
+        ax = axes[-1]
+        for p, r in vc:
+            tr = r["train"]; step = np.asarray(tr["step"]) / 1e3
+            ax.plot(step, tr["vc_gap"], label=f"gap ({r['name']})")
+            ax.axhline(r["penalty"]["target"], color="grey", ls=":", lw=1)
+            ax2 = ax.twinx(); ax2.plot(step, tr["vc_alpha"], color="k", lw=1, label="α"); ax2.set_yscale("log"); ax2.set_ylabel("α")
+        ax.set_title("conservative gap (τ dotted) and α", fontsize=9); ax.set_xlabel("updates (×1000)"); ax.legend(fontsize=7)
+    fig.tight_layout(); out.parent.mkdir(parents=True, exist_ok=True); fig.savefig(out, dpi=110); plt.close(fig)
+    print(out); return out
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--data", required=True, help="what `fbpbrl collect` wrote, e.g. data/cheetah_rnd_quick_s0")
-    p.add_argument("--out", required=True, help="run folder (resumed when it has a checkpoint)")
+    p.add_argument("--data", help="what `fbpbrl collect` wrote, e.g. data/cheetah_rnd_quick_s0")
+    p.add_argument("--out", help="run folder (resumed when it has a checkpoint)")
     p.add_argument("--steps", type=int, default=100_000)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--preset", default="quick")
@@ -116,7 +150,14 @@ def main():
     p.add_argument("--alpha-min", type=float, default=1e-3, help="floor of α: without one, the early steps (gap < τ) drive α towards 0 and it takes as long to come back")
     p.add_argument("--alpha-max", type=float, default=1e3)
     p.add_argument("--no-lagrange", action="store_true", help="keep α fixed")
+    p.add_argument("--plot", nargs="+", default=[], metavar="JSON",
+                   help="only draw these curve files side by side (results/vcfb_*.json, zoo/curves/curve_*.json)")
+    p.add_argument("--figure", default="", help="with --plot: the PNG to write (default figures/fb_vcfb_<first name>.png)")
     a = p.parse_args()
+    if a.plot:
+        out = Path(a.figure) if a.figure else repo_root() / "figures" / f"fb_vcfb_{Path(a.plot[0]).stem.removeprefix('vcfb_')}.png"
+        return plot_curves(a.plot, out)
+    if not (a.data and a.out): p.error("--data and --out are required (or --plot)")
     VC.update(states=a.states, uniform=a.uniform, policy=a.policy, alpha=a.alpha, target=a.target, alpha_lr=a.alpha_lr,
               alpha_min=a.alpha_min, alpha_max=a.alpha_max, lagrange=not a.no_lagrange)
     fb.FBAgent = ConservativeFBAgent              # `fbpbrl.fb.pretrain` and `load_checkpoint` build the agent through this name
