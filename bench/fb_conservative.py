@@ -21,8 +21,9 @@ authors' published VC-FB config where it carries over (α₀ = 0.01, τ = 50 for
 members, here 25 per member, half the samples uniform); the sub-batch of m = 32 states and the dual step size are
 choices for a 2-core CPU, stated in the result file.
 
-This is an experiment, not yet a library feature: it swaps the agent class of `fbpbrl.fb` inside this process only.
-α and its optimiser are not saved in checkpoints, so a resumed run restarts them (one sitting is bit-reproducible).
+This is an experiment, not yet a library feature: it swaps the agent class of `fbpbrl.fb` (and wraps its checkpoint
+writer and reader) inside this process only. Each checkpoint also holds `vc.safetensors`: log α, its Adam state and
+the penalty's action generator, so a resumed run continues bit for bit.
 
     python bench/fb_conservative.py --data data/cheetah_rnd_quick_s0 --out runs/exp/cheetah_vcfb_s0 --steps 100000
     python bench/q_calibration.py --run runs/exp/cheetah_vcfb_s0 --data data/cheetah_rnd_quick_s0 --steps 10000,...
@@ -42,6 +43,8 @@ import torch
 import fbpbrl.fb as fb
 from fbpbrl.api import pretrain
 from fbpbrl.core import Timer, read_csv, repo_root, torch_generator, write_result
+from fbpbrl.errors import CheckpointError
+from fbpbrl.runs import read_state
 
 VC = {}   # the penalty's settings, set by main() before the agent is built
 
@@ -95,6 +98,31 @@ class ConservativeFBAgent(fb.FBAgent):
             with torch.no_grad(): self.log_alpha.clamp_(math.log(self.vc["alpha_min"]), math.log(self.vc["alpha_max"]))
         metrics["vc_alpha"] = float(self.alpha())
         return metrics
+
+
+_save_checkpoint, _load_checkpoint = fb.save_checkpoint, fb.load_checkpoint
+
+def save_checkpoint(path, agent, step, cfg, data_rng=None, extra=None, tensors=None):
+    "`fbpbrl.fb.save_checkpoint`, plus the penalty's state (log α, its Adam moments, the action generator) in vc.safetensors."
+    st = agent.opt_alpha.state_dict()["state"].get(0, {})
+    vc = {"log_alpha": agent.log_alpha.detach().clone(), "gen": agent.vc_gen.get_state(),
+          **{f"adam.{k}": torch.as_tensor(v).detach().clone() for k, v in st.items()}}
+    return _save_checkpoint(path, agent, step, cfg, data_rng, {**(extra or {}), "vc": agent.vc}, {**(tensors or {}), "vc": vc})
+
+def load_checkpoint(path, cfg=None, device: str = "cpu"):
+    "`fbpbrl.fb.load_checkpoint`, then the penalty's state; a checkpoint without one (plain FB) is refused."
+    ck = _load_checkpoint(path, cfg, device)
+    st = read_state(path, only=("vc.safetensors",))       # names the file when it is missing or corrupt
+    vc, agent = st.tensors["vc"], ck.agent
+    if (st.meta.get("extra") or {}).get("vc") != agent.vc:
+        raise CheckpointError(f"{path}/state.json: field 'meta.extra.vc' is {(st.meta.get('extra') or {}).get('vc')}, "
+                              f"but this run asks for {agent.vc}")
+    with torch.no_grad(): agent.log_alpha.copy_(vc["log_alpha"])
+    agent.vc_gen.set_state(vc["gen"])
+    if "adam.step" in vc:
+        agent.opt_alpha.load_state_dict({"state": {0: {k.removeprefix("adam."): v.clone() for k, v in vc.items() if k.startswith("adam.")}},
+                                         "param_groups": agent.opt_alpha.state_dict()["param_groups"]})
+    return ck
 
 
 def plot_curves(paths: list, out: Path) -> Path:
@@ -161,6 +189,7 @@ def main():
     VC.update(states=a.states, uniform=a.uniform, policy=a.policy, alpha=a.alpha, target=a.target, alpha_lr=a.alpha_lr,
               alpha_min=a.alpha_min, alpha_max=a.alpha_max, lagrange=not a.no_lagrange)
     fb.FBAgent = ConservativeFBAgent              # `fbpbrl.fb.pretrain` and `load_checkpoint` build the agent through this name
+    fb.save_checkpoint, fb.load_checkpoint = save_checkpoint, load_checkpoint   # and save and resume through these
     out = Path(a.out)
     overrides = {"threads": a.threads, "fb.eval_every": a.eval_every, "fb.ckpt_every": a.ckpt_every}
     with Timer() as t:
