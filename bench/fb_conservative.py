@@ -28,6 +28,7 @@ the penalty's action generator, so a resumed run continues bit for bit.
     python bench/fb_conservative.py --data data/cheetah_rnd_quick_s0 --out runs/exp/cheetah_vcfb_s0 --steps 100000
     python bench/q_calibration.py --run runs/exp/cheetah_vcfb_s0 --data data/cheetah_rnd_quick_s0 --steps 10000,...
     python bench/fb_conservative.py --plot results/vcfb_cheetah_vcfb_s0.json zoo/curves/curve_cheetah_quick_s0.json
+    python bench/fb_conservative.py --cost walker --target 5        # the penalty's cost per update (a ratio)
 
 It writes `results/vcfb_<run name>.json` (the curve, the penalty's settings, α and gap along training, wall time).
 Nothing is asserted: one seed, 10 episodes per point.
@@ -36,6 +37,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import time
 from pathlib import Path
 
 import torch
@@ -125,6 +127,35 @@ def load_checkpoint(path, cfg=None, device: str = "cpu"):
     return ck
 
 
+def update_cost(domain: str, preset: str, threads: int, blocks: int = 8, per_block: int = 40) -> dict:
+    "Seconds per update of plain FB and of this agent, interleaved in blocks on one fixed batch; their ratio per block."
+    import statistics
+    import numpy as np
+    from fbpbrl.config import get_config
+    from fbpbrl.envs import action_dim, obs_dim
+    torch.set_num_threads(threads)
+    cfg = get_config(preset, domain, 0)
+    o, a, n = obs_dim(domain), action_dim(domain), cfg.fb.batch_size
+    g = np.random.default_rng(0)
+    batch = {"obs": g.standard_normal((n, o)).astype(np.float32), "action": g.uniform(-1, 1, (n, a)).astype(np.float32),
+             "next_obs": g.standard_normal((n, o)).astype(np.float32), "discount": np.ones((n, 1), np.float32)}
+    agents = [cls(fb.FBModel(o, a, cfg.fb, seed=0), cfg.fb, seed=0) for cls in (fb.FBAgent, ConservativeFBAgent)]
+    for ag in agents:
+        for _ in range(20): ag.update(batch)          # warm-up
+    t = [[], []]
+    for _ in range(blocks):
+        for i, ag in enumerate(agents):
+            t0 = time.perf_counter()
+            for _ in range(per_block): ag.update(batch)
+            t[i].append((time.perf_counter() - t0) / per_block)
+    r = [c / p for p, c in zip(*t)]
+    out = {"plain_ms": 1e3 * statistics.median(t[0]), "vc_ms": 1e3 * statistics.median(t[1]),
+           "ratio": statistics.median(r), "ratio_min": min(r), "ratio_max": max(r)}
+    print(f"{domain} {preset}, {threads} thread(s): plain {out['plain_ms']:.1f} ms, VC-FB {out['vc_ms']:.1f} ms per update, "
+          f"ratio {out['ratio']:.2f} ({out['ratio_min']:.2f}–{out['ratio_max']:.2f} over {blocks} blocks)")
+    return out
+
+
 def plot_curves(paths: list, out: Path) -> Path:
     "FB (GT) curves of several result files (per task and their mean), and α and the gap of the VC-FB ones."
     import matplotlib; matplotlib.use("Agg")
@@ -181,7 +212,12 @@ def main():
     p.add_argument("--plot", nargs="+", default=[], metavar="JSON",
                    help="only draw these curve files side by side (results/vcfb_*.json, zoo/curves/curve_*.json)")
     p.add_argument("--figure", default="", help="with --plot: the PNG to write (default figures/fb_vcfb_<first name>.png)")
+    p.add_argument("--cost", default="", metavar="DOMAIN", help="only time plain FB against this agent per update at the preset's sizes (interleaved)")
     a = p.parse_args()
+    if a.plot or a.cost:
+        VC.update(states=a.states, uniform=a.uniform, policy=a.policy, alpha=a.alpha, target=a.target, alpha_lr=a.alpha_lr,
+                  alpha_min=a.alpha_min, alpha_max=a.alpha_max, lagrange=not a.no_lagrange)
+    if a.cost: return update_cost(a.cost, a.preset, a.threads)
     if a.plot:
         out = Path(a.figure) if a.figure else repo_root() / "figures" / f"fb_vcfb_{Path(a.plot[0]).stem.removeprefix('vcfb_')}.png"
         return plot_curves(a.plot, out)
