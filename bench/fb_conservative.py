@@ -30,7 +30,8 @@ the penalty's action generator, so a resumed run continues bit for bit.
     python bench/fb_conservative.py --plot results/vcfb_cheetah_vcfb_s0.json zoo/curves/curve_cheetah_quick_s0.json
     python bench/fb_conservative.py --cost walker --target 5        # the penalty's cost per update (a ratio)
 
-It writes `results/vcfb_<run name>.json` (the curve, the penalty's settings, α and gap along training, wall time).
+It writes `results/vcfb_<run name>.json` with `fbpbrl.zoo.write_curve` (the curve record of `fbpbrl zoo`: the run's config,
+its wall clock over all sittings), plus the penalty's settings and the gap, α and Q along training (`vc_train`).
 Nothing is asserted: one seed, 10 episodes per point.
 """
 from __future__ import annotations
@@ -44,9 +45,10 @@ import torch
 
 import fbpbrl.fb as fb
 from fbpbrl.api import pretrain
-from fbpbrl.core import Timer, read_csv, repo_root, torch_generator, write_result
+from fbpbrl.core import read_csv, repo_root, torch_generator
 from fbpbrl.errors import CheckpointError
 from fbpbrl.runs import read_state
+from fbpbrl.zoo import write_curve
 
 VC = {}   # the penalty's settings, set by main() before the agent is built
 
@@ -116,9 +118,9 @@ def load_checkpoint(path, cfg=None, device: str = "cpu"):
     ck = _load_checkpoint(path, cfg, device)
     st = read_state(path, only=("vc.safetensors",))       # names the file when it is missing or corrupt
     vc, agent = st.tensors["vc"], ck.agent
-    if (st.meta.get("extra") or {}).get("vc") != agent.vc:
-        raise CheckpointError(f"{path}/state.json: field 'meta.extra.vc' is {(st.meta.get('extra') or {}).get('vc')}, "
-                              f"but this run asks for {agent.vc}")
+    saved = (st.meta.get("extra") or {}).get("vc")
+    if saved != agent.vc:
+        raise CheckpointError(f"{path}/state.json: field 'meta.extra.vc' is {saved}, but this run asks for {agent.vc}")
     with torch.no_grad(): agent.log_alpha.copy_(vc["log_alpha"])
     agent.vc_gen.set_state(vc["gen"])
     if "adam.step" in vc:
@@ -164,7 +166,7 @@ def plot_curves(paths: list, out: Path) -> Path:
     from fbpbrl.core import read_json
     recs = [(Path(p), read_json(p)["result"]) for p in paths]
     tasks = sorted({k for _, r in recs for k in r["eval"] if k.endswith("_return")})
-    vc = [(p, r) for p, r in recs if "vc_alpha" in r.get("train", {})]
+    vc = [(p, r) for p, r in recs if "vc_train" in r]
     fig, axes = plt.subplots(1, len(tasks) + 1 + (1 if vc else 0), figsize=(3.2 * (len(tasks) + 2), 3), squeeze=False)
     axes = axes[0]
     for p, r in recs:
@@ -180,7 +182,7 @@ def plot_curves(paths: list, out: Path) -> Path:
     if vc:
         ax = axes[-1]
         for p, r in vc:
-            tr = r["train"]; step = np.asarray(tr["step"]) / 1e3
+            tr = r["vc_train"]; step = np.asarray(tr["step"]) / 1e3
             ax.plot(step, tr["vc_gap"], label=f"gap ({r['name']})")
             ax.axhline(r["penalty"]["target"], color="grey", ls=":", lw=1)
             ax2 = ax.twinx(); ax2.plot(step, tr["vc_alpha"], color="k", lw=1, label="α"); ax2.set_yscale("log"); ax2.set_ylabel("α")
@@ -214,36 +216,26 @@ def main():
     p.add_argument("--figure", default="", help="with --plot: the PNG to write (default figures/fb_vcfb_<first name>.png)")
     p.add_argument("--cost", default="", metavar="DOMAIN", help="only time plain FB against this agent per update at the preset's sizes (interleaved)")
     a = p.parse_args()
-    if a.plot or a.cost:
-        VC.update(states=a.states, uniform=a.uniform, policy=a.policy, alpha=a.alpha, target=a.target, alpha_lr=a.alpha_lr,
-                  alpha_min=a.alpha_min, alpha_max=a.alpha_max, lagrange=not a.no_lagrange)
+    VC.update(states=a.states, uniform=a.uniform, policy=a.policy, alpha=a.alpha, target=a.target, alpha_lr=a.alpha_lr,
+              alpha_min=a.alpha_min, alpha_max=a.alpha_max, lagrange=not a.no_lagrange)
     if a.cost: return update_cost(a.cost, a.preset, a.threads)
     if a.plot:
         out = Path(a.figure) if a.figure else repo_root() / "figures" / f"fb_vcfb_{Path(a.plot[0]).stem.removeprefix('vcfb_')}.png"
         return plot_curves(a.plot, out)
-    if not (a.data and a.out): p.error("--data and --out are required (or --plot)")
-    VC.update(states=a.states, uniform=a.uniform, policy=a.policy, alpha=a.alpha, target=a.target, alpha_lr=a.alpha_lr,
-              alpha_min=a.alpha_min, alpha_max=a.alpha_max, lagrange=not a.no_lagrange)
+    if not (a.data and a.out): p.error("--data and --out are required (or --plot, or --cost)")
     fb.FBAgent = ConservativeFBAgent              # `fbpbrl.fb.pretrain` and `load_checkpoint` build the agent through this name
     fb.save_checkpoint, fb.load_checkpoint = save_checkpoint, load_checkpoint   # and save and resume through these
     out = Path(a.out)
     overrides = {"threads": a.threads, "fb.eval_every": a.eval_every, "fb.ckpt_every": a.ckpt_every}
-    with Timer() as t:
-        pretrain(a.data, out, preset=a.preset, steps=a.steps, seed=a.seed, overrides=overrides, resume=True,
-                 eval_episodes=a.episodes, progress=True)
-    ev, tr = read_csv(out / "eval.csv"), read_csv(out / "train.csv")          # {column: array}
-    keep = ("step", "wall_s", "fb_loss", "q", "vc_gap", "vc_alpha", "updates_per_s")
-    train = {k: tr[k].tolist() for k in keep if k in tr}
-    eval_ = {k: v.tolist() for k, v in ev.items()}
+    pretrain(a.data, out, preset=a.preset, steps=a.steps, seed=a.seed, overrides=overrides, resume=True,
+             eval_episodes=a.episodes, progress=True)
+    tr = read_csv(out / "train.csv")                                              # {column: array}
+    rec = write_curve(out, repo_root() / "results" / f"vcfb_{out.name}.json", data=a.data, eval_episodes=a.episodes,
+                      penalty={**VC, "k": a.uniform + a.policy + 1},
+                      vc_train={k: tr[k].tolist() for k in ("step", "vc_gap", "vc_alpha", "q")})
+    ev = rec["eval"]
     tasks = [k for k in ev if k.endswith("_return")]
-    means = [float(sum(ev[k][i] for k in tasks) / len(tasks)) for i in range(len(ev["step"]))]
-    name = out.name
-    write_result(repo_root() / "results" / f"vcfb_{name}.json",
-                 {"name": name, "run": str(out), "data": a.data, "penalty": {**VC, "k": a.uniform + a.policy + 1},
-                  "eval": eval_, "eval_mean": means, "train": train, "eval_episodes": a.episodes},
-                 cfg={"preset": a.preset, "seed": a.seed, "steps": a.steps, "threads": a.threads}, seed=a.seed,
-                 wall_time=t.seconds)
-    for step, m in zip(ev["step"], means): print(f"step {int(step):>7}: FB (GT) mean {m:.1f}")
+    for i, step in enumerate(ev["step"]): print(f"step {int(step):>7}: FB (GT) mean {sum(ev[k][i] for k in tasks) / len(tasks):.1f}")
 
 
 if __name__ == "__main__":
