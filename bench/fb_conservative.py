@@ -8,22 +8,22 @@ penalises Q(s, a, z) = F(s, a, z)ᵀz on actions away from the data. This script
 trains on the same data, seed and schedule as a shipped run, and logs the same zero-shot curve (FB with the true
 reward, 10 episodes per task every `--eval-every` updates), so the two curves compare point by point.
 
-The penalty, per ensemble member e, over a sub-batch of m states s with their training z's:
+The penalty is the library's `fb.vc_*` option (`10_fb`, "A value-conservative F"): with `fb.vc_alpha` > 0 the F/B
+loss of a pre-training update adds α·gap, gap = mean over members of E_s[logsumexp_k Q_e(s, a_k, z)] − E[Q_e(s, a, z)]
+over `--uniform` uniform actions, `--policy` noisy actor actions and the dataset action, with α tuned by dual ascent
+towards the target gap `--target` (τ). This script sets those fields from its flags and runs `fbpbrl.api.pretrain`,
+so it is the same as
 
-    gap_e = E_s[ logsumexp_k Q_e(s, a_k, z) ] − E_(s,a)∈batch[ Q_e(s, a, z) ],   gap = mean_e gap_e
+    fbpbrl pretrain --data data/cheetah_rnd_quick_s0 --out runs/exp/cheetah_vcfb_t5_s0 --steps 100000 \
+        --set fb.vc_alpha=0.01 --set fb.vc_target=5 --set fb.eval_every=10000 --set threads=1
 
-with the k action samples made of `--uniform` uniform actions in [−1, 1]^A, `--policy` noisy actions of the current
-actor π(s, z), and the dataset action itself (so gap ≥ 0, and gap = 0 only when the data action dominates). The F/B
-loss becomes L_measure + L_ortho + α·gap. α is tuned by dual ascent (`--target`, τ): log α takes an Adam step on
-−α(gap − τ), so α grows while gap > τ and shrinks otherwise, kept within [`--alpha-min`, `--alpha-max`]; a fixed α
-is `--no-lagrange`. The defaults follow the
-authors' published VC-FB config where it carries over (α₀ = 0.01, τ = 50 for their sum over the two ensemble
-members, here 25 per member, half the samples uniform); the sub-batch of m = 32 states and the dual step size are
-choices for a 2-core CPU, stated in the result file.
+plus the curve record. The flags' defaults follow the authors' published VC-FB config where it carries over
+(α₀ = 0.01, τ = 50 for their sum over the two ensemble members, here 25 per member, half the samples uniform); the
+sub-batch of m = 32 states and the dual step size are choices for a 2-core CPU, stated in the result file.
 
-This is an experiment, not yet a library feature: it swaps the agent class of `fbpbrl.fb` (and wraps its checkpoint
-writer and reader) inside this process only. Each checkpoint also holds `vc.safetensors`: log α, its Adam state and
-the penalty's action generator, so a resumed run continues bit for bit.
+(Until this revision the script swapped the agent class in-process; the library option reproduces that
+implementation bit for bit: 200 cheetah updates give the same weights, Adam states, generators, log α and train.csv.
+Runs it made, with the penalty's state in `vc.safetensors`, resume only with that older script.)
 
     python bench/fb_conservative.py --data data/cheetah_rnd_quick_s0 --out runs/exp/cheetah_vcfb_s0 --steps 100000
     python bench/q_calibration.py --run runs/exp/cheetah_vcfb_s0 --data data/cheetah_rnd_quick_s0 --steps 10000,...
@@ -37,7 +37,6 @@ Nothing is asserted: one seed, 10 episodes per point.
 from __future__ import annotations
 
 import argparse
-import math
 import time
 from pathlib import Path
 
@@ -45,92 +44,19 @@ import torch
 
 import fbpbrl.fb as fb
 from fbpbrl.api import pretrain
-from fbpbrl.core import read_csv, repo_root, torch_generator
-from fbpbrl.errors import CheckpointError
-from fbpbrl.runs import read_state
+from fbpbrl.config import set_field
+from fbpbrl.core import read_csv, repo_root
 from fbpbrl.zoo import write_curve
 
-VC = {}   # the penalty's settings, set by main() before the agent is built
+def vc_overrides(a) -> dict:
+    "The `fb.vc_*` config fields these flags ask for."
+    return {"fb.vc_alpha": a.alpha, "fb.vc_target": a.target, "fb.vc_lagrange": not a.no_lagrange, "fb.vc_alpha_lr": a.alpha_lr,
+            "fb.vc_alpha_min": a.alpha_min, "fb.vc_alpha_max": a.alpha_max, "fb.vc_states": a.states,
+            "fb.vc_uniform": a.uniform, "fb.vc_policy": a.policy}
 
 
-class ConservativeFBAgent(fb.FBAgent):
-    "FBAgent whose F/B loss adds α·gap (see the module docstring); α by dual ascent towards gap = τ."
-    def __init__(self, model, cfg, seed: int = 0):
-        super().__init__(model, cfg, seed)
-        self.vc = dict(VC)
-        self.vc_gen = torch_generator(seed, "vc-fb-actions", device=self.device)   # its own stream: the base agent's draws are unchanged
-        self.log_alpha = torch.tensor(math.log(self.vc["alpha"]), device=self.device, requires_grad=True)
-        self.opt_alpha = torch.optim.Adam([self.log_alpha], lr=self.vc["alpha_lr"])
-        self._gap = None
-
-    def alpha(self) -> torch.Tensor: return self.log_alpha.detach().exp()
-
-    def conservative_gap(self, batch: dict, z: torch.Tensor, f_data: torch.Tensor) -> torch.Tensor:
-        "gap = mean_e (E_s logsumexp_k Q_e(s, a_k, z) − E Q_e(s, a_data, z)), with gradients into F."
-        cfg, model = self.cfg, self.model
-        m, n_u, n_p = self.vc["states"], self.vc["uniform"], self.vc["policy"]
-        obs, act = batch["obs"][:m], batch["action"][:m]                               # m × obs_dim, m × A (the batch is already a random draw)
-        zs = z[:m]                                                                     # m × d
-        A = act.shape[1]
-        with torch.no_grad():
-            with fb.autocast(self.device, cfg.bf16):
-                pi = model.actor_net(obs.repeat_interleave(n_p, 0), zs.repeat_interleave(n_p, 0))
-            a_pi = fb.noisy_action(pi.float(), cfg.actor_noise, cfg.actor_noise_clip, self.vc_gen)    # m·n_p × A
-            a_u = torch.rand(m * n_u, A, generator=self.vc_gen, device=self.device) * 2 - 1          # m·n_u × A
-        k = n_u + n_p
-        a = torch.cat([a_u.view(m, n_u, A), a_pi.view(m, n_p, A)], 1).view(m * k, A)             # m·k × A
-        with fb.autocast(self.device, cfg.bf16):
-            f = model.f_net(obs.repeat_interleave(k, 0), a, zs.repeat_interleave(k, 0))            # ens × m·k × d
-        q_s = (f.float().view(f.shape[0], m, k, -1) * zs[None, :, None]).sum(-1)                  # ens × m × k
-        q_data = (f_data * z).sum(-1)                                                           # ens × n, Q at the dataset actions
-        q_all = torch.cat([q_s, q_data[:, :m, None]], -1)                                         # ens × m × (k+1): the data action is a sample too
-        return (torch.logsumexp(q_all, -1).mean(1) - q_data.mean(1)).mean()
-
-    def fb_losses(self, batch, z, b_next=None):
-        out = super().fb_losses(batch, z, b_next)
-        gap = self.conservative_gap(batch, z, out["f"])
-        out["loss"] = out["loss"] + self.alpha() * gap
-        out["metrics"]["vc_gap"] = gap.detach()
-        self._gap = gap.detach()
-        return out
-
-    def update(self, batch, diagnostics: bool = False) -> dict:
-        metrics = super().update(batch, diagnostics)
-        if self.vc["lagrange"]:                       # dual ascent on log α: α ↑ while gap > τ
-            loss = -self.log_alpha.exp() * (self._gap - self.vc["target"])
-            self.opt_alpha.zero_grad(set_to_none=True); loss.backward(); self.opt_alpha.step()
-            with torch.no_grad(): self.log_alpha.clamp_(math.log(self.vc["alpha_min"]), math.log(self.vc["alpha_max"]))
-        metrics["vc_alpha"] = float(self.alpha())
-        return metrics
-
-
-_save_checkpoint, _load_checkpoint = fb.save_checkpoint, fb.load_checkpoint
-
-def save_checkpoint(path, agent, step, cfg, data_rng=None, extra=None, tensors=None):
-    "`fbpbrl.fb.save_checkpoint`, plus the penalty's state (log α, its Adam moments, the action generator) in vc.safetensors."
-    st = agent.opt_alpha.state_dict()["state"].get(0, {})
-    vc = {"log_alpha": agent.log_alpha.detach().clone(), "gen": agent.vc_gen.get_state(),
-          **{f"adam.{k}": torch.as_tensor(v).detach().clone() for k, v in st.items()}}
-    return _save_checkpoint(path, agent, step, cfg, data_rng, {**(extra or {}), "vc": agent.vc}, {**(tensors or {}), "vc": vc})
-
-def load_checkpoint(path, cfg=None, device: str = "cpu"):
-    "`fbpbrl.fb.load_checkpoint`, then the penalty's state; a checkpoint without one (plain FB) is refused."
-    ck = _load_checkpoint(path, cfg, device)
-    st = read_state(path, only=("vc.safetensors",))       # names the file when it is missing or corrupt
-    vc, agent = st.tensors["vc"], ck.agent
-    saved = (st.meta.get("extra") or {}).get("vc")
-    if saved != agent.vc:
-        raise CheckpointError(f"{path}/state.json: field 'meta.extra.vc' is {saved}, but this run asks for {agent.vc}")
-    with torch.no_grad(): agent.log_alpha.copy_(vc["log_alpha"])
-    agent.vc_gen.set_state(vc["gen"])
-    if "adam.step" in vc:
-        agent.opt_alpha.load_state_dict({"state": {0: {k.removeprefix("adam."): v.clone() for k, v in vc.items() if k.startswith("adam.")}},
-                                         "param_groups": agent.opt_alpha.state_dict()["param_groups"]})
-    return ck
-
-
-def update_cost(domain: str, preset: str, threads: int, blocks: int = 8, per_block: int = 40) -> dict:
-    "Seconds per update of plain FB and of this agent, interleaved in blocks on one fixed batch; their ratio per block."
+def update_cost(domain: str, preset: str, threads: int, vc: dict, blocks: int = 8, per_block: int = 40) -> dict:
+    "Seconds per update of plain FB and of FB with the penalty `vc` (fb.* overrides), interleaved in blocks on one fixed batch; their ratio per block."
     import statistics
     import numpy as np
     from fbpbrl.config import get_config
@@ -141,7 +67,9 @@ def update_cost(domain: str, preset: str, threads: int, blocks: int = 8, per_blo
     g = np.random.default_rng(0)
     batch = {"obs": g.standard_normal((n, o)).astype(np.float32), "action": g.uniform(-1, 1, (n, a)).astype(np.float32),
              "next_obs": g.standard_normal((n, o)).astype(np.float32), "discount": np.ones((n, 1), np.float32)}
-    agents = [cls(fb.FBModel(o, a, cfg.fb, seed=0), cfg.fb, seed=0) for cls in (fb.FBAgent, ConservativeFBAgent)]
+    cfg_vc = get_config(preset, domain, 0)
+    for k, v in vc.items(): set_field(cfg_vc, k, v)
+    agents = [fb.FBAgent(fb.FBModel(o, a, c.fb, seed=0), c.fb, seed=0) for c in (cfg, cfg_vc)]
     for ag in agents:
         for _ in range(20): ag.update(batch)          # warm-up
     t = [[], []]
@@ -216,22 +144,19 @@ def main():
     p.add_argument("--figure", default="", help="with --plot: the PNG to write (default figures/fb_vcfb_<first name>.png)")
     p.add_argument("--cost", default="", metavar="DOMAIN", help="only time plain FB against this agent per update at the preset's sizes (interleaved)")
     a = p.parse_args()
-    VC.update(states=a.states, uniform=a.uniform, policy=a.policy, alpha=a.alpha, target=a.target, alpha_lr=a.alpha_lr,
-              alpha_min=a.alpha_min, alpha_max=a.alpha_max, lagrange=not a.no_lagrange)
-    if a.cost: return update_cost(a.cost, a.preset, a.threads)
+    vc = vc_overrides(a)
+    if a.cost: return update_cost(a.cost, a.preset, a.threads, vc)
     if a.plot:
         out = Path(a.figure) if a.figure else repo_root() / "figures" / f"fb_vcfb_{Path(a.plot[0]).stem.removeprefix('vcfb_')}.png"
         return plot_curves(a.plot, out)
     if not (a.data and a.out): p.error("--data and --out are required (or --plot, or --cost)")
-    fb.FBAgent = ConservativeFBAgent              # `fbpbrl.fb.pretrain` and `load_checkpoint` build the agent through this name
-    fb.save_checkpoint, fb.load_checkpoint = save_checkpoint, load_checkpoint   # and save and resume through these
     out = Path(a.out)
-    overrides = {"threads": a.threads, "fb.eval_every": a.eval_every, "fb.ckpt_every": a.ckpt_every}
+    overrides = {"threads": a.threads, "fb.eval_every": a.eval_every, "fb.ckpt_every": a.ckpt_every, **vc}
     pretrain(a.data, out, preset=a.preset, steps=a.steps, seed=a.seed, overrides=overrides, resume=True,
              eval_episodes=a.episodes, progress=True)
     tr = read_csv(out / "train.csv")                                              # {column: array}
     rec = write_curve(out, repo_root() / "results" / f"vcfb_{out.name}.json", data=a.data, eval_episodes=a.episodes,
-                      penalty={**VC, "k": a.uniform + a.policy + 1},
+                      penalty={k.removeprefix("fb.vc_"): v for k, v in vc.items()} | {"k": a.uniform + a.policy + 1},
                       vc_train={k: tr[k].tolist() for k in ("step", "vc_gap", "vc_alpha", "q")})
     ev = rec["eval"]
     tasks = [k for k in ev if k.endswith("_return")]

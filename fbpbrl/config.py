@@ -68,6 +68,16 @@ class FBConfig:
     bf16: bool = False               # bf16 autocast for the matmuls (a large win on CPUs with AMX)
     eval_every: int = 100_000        # steps between zero-shot evaluations
     ckpt_every: int = 100_000        # steps between checkpoints
+    # value-conservative F (Jeen et al. 2024, VC-FB): + α·gap on F's values off the data; not in the paper, off by default
+    vc_alpha: float = 0.0            # α (its start when vc_lagrange); 0 turns the penalty off: plain FB, bit for bit
+    vc_target: float = 5.0           # τ: dual ascent moves α until the gap (per ensemble member) is τ
+    vc_lagrange: bool = True         # tune α by dual ascent towards τ; False keeps α = vc_alpha
+    vc_alpha_lr: float = 1e-3        # Adam step size of log α
+    vc_alpha_min: float = 1e-3       # α's floor and ceiling under dual ascent
+    vc_alpha_max: float = 1e3
+    vc_states: int = 32              # states of each batch the gap is computed on
+    vc_uniform: int = 4              # uniform actions per state
+    vc_policy: int = 3               # noisy actor actions per state (the dataset action is always one more sample)
 
 @dataclass
 class PrefConfig:
@@ -225,7 +235,14 @@ LEGACY_FIELDS = {   # fields added after configs were first saved → the value 
     "bt.epochs": lambda c: 0,                  # the fixed schedule of bt.steps updates
     "bt.stop_acc": lambda c: 0.968,            # unused with epochs = 0
     "bt.warmup_steps": lambda c: c.fb.steps,   # FB-BT-FT started from the final pre-trained model
+    **{f"fb.{k}": (lambda v: lambda c: v)(v)   # plain FB: no value-conservative penalty (vc_alpha = 0; the rest unused)
+       for k, v in dict(vc_alpha=0.0, vc_target=5.0, vc_lagrange=True, vc_alpha_lr=1e-3, vc_alpha_min=1e-3, vc_alpha_max=1e3,
+                        vc_states=32, vc_uniform=4, vc_policy=3).items()},
 }
+
+def _get(cfg, dotted: str):
+    for part in dotted.split("."): cfg = getattr(cfg, part)
+    return cfg
 
 def config_from_dict(d: dict, # nested dict, e.g. parsed JSON
                      src: str = "<dict>", # name used in error messages (a file path)
@@ -237,8 +254,10 @@ def config_from_dict(d: dict, # nested dict, e.g. parsed JSON
     missing = _missing(Config, d, "")
     legacy = [m for m in missing if m in LEGACY_FIELDS]
     for name in legacy: set_field(cfg, name, LEGACY_FIELDS[name](cfg), src)
-    if legacy: warnings.warn(f"{src}: written before field(s) {', '.join(legacy)} existed; read with what that code did: "
-                             + ", ".join(f"{n}={LEGACY_FIELDS[n](cfg)!r}" for n in legacy), stacklevel=2)
+    today = get_config(cfg.preset, cfg.domain, cfg.seed) if legacy and cfg.preset in PRESETS and cfg.domain in DOMAINS else None
+    told = [m for m in legacy if today is None or _get(cfg, m) != _get(today, m)]   # said aloud where the old meaning is not today's default
+    if told: warnings.warn(f"{src}: written before field(s) {', '.join(told)} existed; read with what that code did: "
+                           + ", ".join(f"{n}={LEGACY_FIELDS[n](cfg)!r}" for n in told), stacklevel=2)
     missing = [m for m in missing if m not in LEGACY_FIELDS]
     if missing and not upgrade:
         raise ConfigError(f"{src}: field '{missing[0]}' missing ({len(missing)} in all); a file written by an older version "
@@ -274,6 +293,8 @@ RULES = {   # dotted field → (test, what it expects); every leaf of `Config` h
     "fb.discount": _unit(hi_open=True), "fb.target_tau": _unit(lo_open=True), "fb.ortho_coef": _ge(0),
     "fb.train_goal_ratio": _unit(), "fb.actor_pessimism": _ge(0), "fb.actor_noise": _ge(0), "fb.actor_noise_clip": _ge(0),
     "fb.steps": _ge(0), "fb.bf16": _one_of(False, True), "fb.eval_every": _ge(1), "fb.ckpt_every": _ge(1),
+    "fb.vc_alpha": _ge(0), "fb.vc_target": _ge(0), "fb.vc_lagrange": _one_of(False, True), "fb.vc_alpha_lr": _unit(lo_open=True),
+    "fb.vc_alpha_min": _gt(0), "fb.vc_alpha_max": _gt(0), "fb.vc_states": _ge(1), "fb.vc_uniform": _ge(0), "fb.vc_policy": _ge(0),
     "prefs.protocol": _one_of("pbrl", "zeroshot"), "prefs.n_pairs": _ge(1), "prefs.segment_len": (lambda v: 1 <= v <= 1000, "in [1, 1000] (the episode length)"),
     "prefs.pool_segments": _ge(2), "prefs.tie_eps": _ge(0), "prefs.noise": _unit(), "prefs.heldout_frac": _unit(hi_open=True),
     "prefs.heldout_pairs": _ge(0),

@@ -277,6 +277,13 @@ class FBAgent:
         self.step = 0                                             # completed updates
         self._online = _params(model.f_net) + _params(model.b_net)
         self._target = _params(self.target_f) + _params(self.target_b)
+        self.vc = cfg.vc_alpha > 0                                # the value-conservative penalty (see below), off by default
+        if self.vc:
+            if cfg.vc_alpha_min > cfg.vc_alpha_max:
+                raise ConfigError(f"fb.vc_alpha_min is {cfg.vc_alpha_min}, above fb.vc_alpha_max {cfg.vc_alpha_max}")
+            self.vc_gen = torch_generator(seed, "vc-fb-actions", device=self.device)   # its own stream: plain FB's draws are unchanged
+            self.log_alpha = torch.tensor(math.log(cfg.vc_alpha), device=self.device, requires_grad=True)
+            self.opt_alpha = torch.optim.Adam([self.log_alpha], lr=cfg.vc_alpha_lr)
 
     def __repr__(self):
         m = self.model
@@ -328,6 +335,37 @@ class FBAgent:
                        "M_diag": m.diagonal(dim1=1, dim2=2).mean(), "M_offdiag": (m.sum() - m.diagonal(dim1=1, dim2=2).sum()) / (m.numel() - m.shape[0] * m.shape[1]),
                        "target_M": target_m.mean(), "F_norm": f.norm(dim=-1).mean(), "z_norm": z.norm(dim=-1).mean()}
         return {"loss": l_m + cfg.ortho_coef * l_o, "measure": l_m, "ortho": l_o, "b": b, "f": f, "metrics": metrics}
+
+    def conservative_gap(self, batch: dict,    # tensors from `to_tensors`
+                         z: torch.Tensor,      # n × d, the update's training z's
+                         f: torch.Tensor,      # ens × n × d, F(s, a, z) at the dataset actions (`fb_losses(...)['f']`, with gradient)
+                        ) -> torch.Tensor:
+        "gap = mean over members of E_s[logsumexp_k Q_e(s, a_k, z)] (first `vc_states` states) − E[Q_e(s, a, z)] (whole batch)."
+        cfg, model = self.cfg, self.model
+        m, n_u, n_p = min(cfg.vc_states, f.shape[1]), cfg.vc_uniform, cfg.vc_policy
+        obs, zs = batch["obs"][:m], z[:m]                                            # m × obs_dim, m × d (the batch is a random draw)
+        A, k = batch["action"].shape[1], n_u + n_p
+        with torch.no_grad():
+            with autocast(self.device, cfg.bf16):
+                pi = model.actor_net(obs.repeat_interleave(n_p, 0), zs.repeat_interleave(n_p, 0))
+            a_pi = noisy_action(pi.float(), cfg.actor_noise, cfg.actor_noise_clip, self.vc_gen)  # m·n_p × A
+            a_u = torch.rand(m * n_u, A, generator=self.vc_gen, device=self.device) * 2 - 1     # m·n_u × A, uniform in [−1, 1]
+        a = torch.cat([a_u.view(m, n_u, A), a_pi.view(m, n_p, A)], 1).view(m * k, A)          # m·k × A
+        with autocast(self.device, cfg.bf16):
+            f_k = model.f_net(obs.repeat_interleave(k, 0), a, zs.repeat_interleave(k, 0))     # ens × m·k × d
+        q_k = (f_k.float().view(f_k.shape[0], m, k, -1) * zs[None, :, None]).sum(-1)         # ens × m × k
+        q_data = (f * z).sum(-1)                                                             # ens × n, Q at the dataset actions
+        q_all = torch.cat([q_k, q_data[:, :m, None]], -1)                                      # ens × m × (k+1): the data action is a sample too
+        return (torch.logsumexp(q_all, -1).mean(1) - q_data.mean(1)).mean()
+
+    def alpha_step(self, gap: torch.Tensor) -> torch.Tensor:
+        "One dual-ascent step of log α on −α·(gap − τ) (α grows while gap > τ), clamped to [vc_alpha_min, vc_alpha_max]; returns α."
+        cfg = self.cfg
+        if cfg.vc_lagrange:
+            loss = -self.log_alpha.exp() * (gap.detach() - cfg.vc_target)
+            self.opt_alpha.zero_grad(set_to_none=True); loss.backward(); self.opt_alpha.step()
+            with torch.no_grad(): self.log_alpha.clamp_(math.log(cfg.vc_alpha_min), math.log(cfg.vc_alpha_max))
+        return self.log_alpha.detach().exp()
 
     def _check_finite(self, named: dict):
         vals = torch.stack([v.detach().float().reshape(()) for v in named.values()])
@@ -387,11 +425,16 @@ class FBAgent:
             b_next = self.model.b_net(batch["next_obs"])                             # n × d, computed once
         z = self.sample_train_z(b_next)
         out = self.fb_losses(batch, z, b_next=b_next)
-        metrics = dict(out["metrics"])
-        metrics.update(self.fb_step(out["loss"], {"measure loss": out["measure"], "orthonormality loss": out["ortho"]}))
+        metrics, loss = dict(out["metrics"]), out["loss"]
+        if self.vc:                                                                  # + α·gap, α fixed within the update
+            gap = self.conservative_gap(batch, z, out["f"])
+            loss = loss + self.log_alpha.detach().exp() * gap
+            metrics["vc_gap"] = gap.detach()
+        metrics.update(self.fb_step(loss, {"measure loss": out["measure"], "orthonormality loss": out["ortho"]}))
         metrics.update(self.actor_step(batch["obs"], z))
         self.update_targets()
         if diagnostics: metrics.update(self.hb_stats(out["b"]))
+        if self.vc: metrics["vc_alpha"] = self.alpha_step(metrics["vc_gap"])
         self.step += 1
         return dict(zip(metrics, torch.stack([v.detach().float().reshape(()) for v in metrics.values()]).tolist()))
 
@@ -401,6 +444,10 @@ CKPT_KIND = "fb-agent"
 # FB fields that may change between a checkpoint and a run resuming from it (all others must match)
 RESUMABLE_FIELDS = ("steps", "eval_every", "ckpt_every")
 _OPTIMS = ("opt_f", "opt_b", "opt_actor")
+
+def _optims(agent: FBAgent) -> tuple:
+    "The agent's optimisers by attribute name: the three networks', and log α's when the penalty is on."
+    return _OPTIMS + (("opt_alpha",) if agent.vc else ())
 
 def save_checkpoint(path,                 # checkpoint folder to create (replaced atomically if it exists)
                     agent: FBAgent,
@@ -413,10 +460,12 @@ def save_checkpoint(path,                 # checkpoint folder to create (replace
     "Write a complete, verifiable checkpoint of `agent` atomically."
     weights = {**prefixed("model.", agent.model.state_dict()), **prefixed("target_f.", agent.target_f.state_dict()),
                **prefixed("target_b.", agent.target_b.state_dict())}
-    opt_t, opt_j = optims_state({name: getattr(agent, name) for name in _OPTIMS})
+    rngs = {"agent_gen": agent.gen.get_state()}
+    if agent.vc: weights["vc.log_alpha"] = agent.log_alpha.detach().clone(); rngs["vc_gen"] = agent.vc_gen.get_state()
+    opt_t, opt_j = optims_state({name: getattr(agent, name) for name in _optims(agent)})
     meta = {"agent_step": agent.step, "obs_dim": agent.model.obs_dim, "action_dim": agent.model.action_dim,
             "data_rng": np_rng_state(data_rng) if data_rng is not None else None, "extra": extra or {}}
-    return write_state(path, {"weights": weights, "optim": opt_t, "rng": {"agent_gen": agent.gen.get_state()}, **(tensors or {})},
+    return write_state(path, {"weights": weights, "optim": opt_t, "rng": rngs, **(tensors or {})},
                        meta, config=cfg, kind=CKPT_KIND, step=step, json={"optim": opt_j})
 
 # %% ../nbs/10_fb.ipynb #5733545c
@@ -483,9 +532,12 @@ def load_checkpoint(path,                  # a folder written by `save_checkpoin
     agent = FBAgent(model, use.fb, seed=use.seed)
     wfile, w = path / "weights.safetensors", st.tensors["weights"]
     _load_module(model, w, "model.", wfile); _load_module(agent.target_f, w, "target_f.", wfile); _load_module(agent.target_b, w, "target_b.", wfile)
-    load_optims_state({name: getattr(agent, name) for name in _OPTIMS}, st.tensors["optim"], st.json["optim"], path)
+    load_optims_state({name: getattr(agent, name) for name in _optims(agent)}, st.tensors["optim"], st.json["optim"], path)
     rfile = path / "rng.safetensors"
     set_torch_gen_state(agent.gen, require(st.tensors["rng"], "agent_gen", rfile), rfile)
+    if agent.vc:                                                      # the penalty's α and its action stream
+        with torch.no_grad(): agent.log_alpha.copy_(require(w, "vc.log_alpha", wfile).reshape(()))
+        set_torch_gen_state(agent.vc_gen, require(st.tensors["rng"], "vc_gen", rfile), rfile)
     agent.step = int(st.meta.get("agent_step", st.step))
     dr = st.meta.get("data_rng")
     data_rng = np_rng_from_state(dr, f"{path / 'state.json'}: field 'data_rng'") if dr is not None else None

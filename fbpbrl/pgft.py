@@ -122,9 +122,11 @@ def agent_from_pretrained(ckpt, cfg: Config, device="cpu",
                          ) -> FBAgent:
     """An agent holding a pre-trained checkpoint's weights, target networks and (by default) F/B/actor Adam states,
     that trains under `cfg.fb`. Every FB field must match the checkpoint's except λ (`fb.ortho_coef`): it weighs a term of
-    the fine-tuning loss, not the networks, and PG-FT may set it apart from pre-training's (the paper's λ ablation)."""
+    the fine-tuning loss, not the networks, and PG-FT may set it apart from pre-training's (the paper's λ ablation); and
+    the value-conservative penalty's `fb.vc_*`, a term of pre-training's update that PG-FT's loss does not have."""
     ck = load_checkpoint(ckpt, device=device)
-    _check_cfg(ck.cfg, dataclasses.replace(cfg, fb=dataclasses.replace(cfg.fb, ortho_coef=ck.cfg.fb.ortho_coef)), Path(ckpt))
+    same = {"ortho_coef": ck.cfg.fb.ortho_coef, **{f.name: getattr(ck.cfg.fb, f.name) for f in dataclasses.fields(ck.cfg.fb) if f.name.startswith("vc_")}}
+    _check_cfg(ck.cfg, dataclasses.replace(cfg, fb=dataclasses.replace(cfg.fb, **same)), Path(ckpt))
     agent = FBAgent(ck.model, cfg.fb, seed=cfg.seed)
     agent.target_f.load_state_dict(ck.agent.target_f.state_dict()); agent.target_b.load_state_dict(ck.agent.target_b.state_dict())
     if restore_optim:                                                     # the same parameter objects: the states fit as they are
