@@ -27,13 +27,14 @@ from .runs import (STATE_FORMAT, CsvLog, Run, latest_checkpoint, load_optim_stat
                          np_rng_state, optim_state, optims_state, prefixed, read_state, require, set_torch_gen_state, sha256 as _sha256, unprefixed,
                          with_last_good, write_state)
 from .losses import hb_estimate, project_sphere
+from .nets import EnsembleLinear, autocast   # shared with the baselines' IQL (03a_nets)
 
 
 # %% auto #0
 __all__ = ['BATCH_KEYS', 'CKPT_FORMAT', 'CKPT_KIND', 'RESUMABLE_FIELDS', 'measure_loss', 'ortho_loss', 'ensemble_uncertainty',
-           'actor_loss', 'EnsembleLinear', 'EnsembleLayerNorm', 'BackwardMap', 'ForwardMap', 'Actor', 'init_weights_',
-           'noisy_action', 'FBModel', 'autocast', 'FBAgent', 'save_checkpoint', 'Checkpoint', 'fb_differences',
-           'load_model', 'load_checkpoint', 'InMemoryTransitions', 'pretrain']
+           'actor_loss', 'EnsembleLayerNorm', 'BackwardMap', 'ForwardMap', 'Actor', 'init_weights_', 'noisy_action',
+           'FBModel', 'FBAgent', 'save_checkpoint', 'Checkpoint', 'fb_differences', 'load_model', 'load_checkpoint',
+           'InMemoryTransitions', 'pretrain']
 
 # %% ../nbs/10_fb.ipynb #b995e22d
 def _offdiag_mean_sq(x: torch.Tensor) -> torch.Tensor:
@@ -80,20 +81,6 @@ def actor_loss(q: torch.Tensor,    # ens × n, Q_e(s, π(s,z), z) = F_e(s,π(s,z
     return -q_pess.mean(), {"q": q.mean().detach(), "q_unc": ensemble_uncertainty(q.detach()).mean()}
 
 # %% ../nbs/10_fb.ipynb #46741bba
-class EnsembleLinear(nn.Module):
-    "`n` independent linear layers evaluated in one batched matmul over a leading ensemble axis."
-    def __init__(self, n: int, fan_in: int, fan_out: int):
-        super().__init__()
-        self.n, self.fan_in, self.fan_out = n, fan_in, fan_out
-        self.weight = nn.Parameter(torch.empty(n, fan_in, fan_out))  # ens × in × out
-        self.bias = nn.Parameter(torch.zeros(n, 1, fan_out))         # ens × 1 × out
-
-    def forward(self, x: torch.Tensor) -> torch.Tensor:
-        if x.dim() == 2: x = x.expand(self.n, -1, -1)                # a shared input: batch × in → ens × batch × in
-        return torch.baddbmm(self.bias, x, self.weight)              # ens × batch × out
-
-    def extra_repr(self): return f"n={self.n}, fan_in={self.fan_in}, fan_out={self.fan_out}"
-
 class EnsembleLayerNorm(nn.Module):
     "LayerNorm over the last axis with a separate affine transform per ensemble member."
     def __init__(self, n: int, dim: int, eps: float = 1e-5):
@@ -247,10 +234,6 @@ class FBModel(nn.Module):
 
 # %% ../nbs/10_fb.ipynb #551c9a4c
 BATCH_KEYS = ("obs", "action", "next_obs", "discount")
-
-def autocast(device: torch.device, enabled: bool):
-    "bf16 autocast on `device` when `enabled` (a no-op context otherwise)."
-    return torch.autocast(device_type=device.type, dtype=torch.bfloat16, enabled=enabled)
 
 def _grad_norm(params) -> torch.Tensor:
     grads = [p.grad for p in params if p.grad is not None]

@@ -21,7 +21,7 @@ from .config import _device, _from_dict, _ge, _gt, _leaves, _missing, _one_of, _
 from .errors import CheckpointError, ConfigError, DataError, NonFiniteLoss
 from .runs import (Run, load_optims_state, np_rng_from_state, np_rng_state, optims_state, prefixed, read_state,
                          require, sha256, unprefixed, write_state)
-from .fb import EnsembleLinear, autocast
+from .nets import EnsembleLinear, autocast
 
 # %% auto #0
 __all__ = ['IQL_RULES', 'IQL_PRESETS', 'IQL_RESUMABLE', 'LOG_STD_MIN', 'LOG_STD_MAX', 'IQL_KIND', 'IQLConfig', 'check_rules',

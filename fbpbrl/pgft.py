@@ -20,7 +20,8 @@ from .core import atomic_write_json, read_json, rng, seed_everything, set_thread
 from .config import Config, check_config
 from .errors import ConfigError, NonFiniteLoss, NonFiniteState, PreferenceError
 from .runs import Run, load_optim_state, optim_state, require
-from .fb import _OPTIMS, FBAgent, _check_cfg, autocast, load_checkpoint, noisy_action, save_checkpoint
+from .fb import _OPTIMS, FBAgent, _check_cfg, load_checkpoint, noisy_action, save_checkpoint
+from .nets import autocast
 from .losses import hb_estimate, margin_loss, pref_logits, pref_loss, project_sphere
 from .data import segment_rows, transition_rows
 from .prefs import check_starts
