@@ -368,6 +368,8 @@ def label_stats(prefs: PreferenceSet) -> dict:
             "frac_first": float((y == 1).mean()) if n else math.nan,
             "frac_second": float((y == -1).mean()) if n else math.nan,
             "frac_tie": float((y == 0).mean()) if n else math.nan,
+            "frac_soft": float((np.abs(y) < 1).mean() - (y == 0).mean()) if n else math.nan,   # y = 2p − 1 strictly inside (−1, 1), not 0
+            "mean_label": float(y.mean()) if n else math.nan,                                  # 2·P(first) − 1 over the set
             "frac_tie_clean": float((prefs.clean_labels == 0).mean()) if prefs.clean_labels is not None and n else math.nan,
             "flip_frac": float(prefs.flipped.mean()) if prefs.flipped is not None and n else math.nan,
             "mean_abs_dR_per_k": float(np.abs(d).mean() / prefs.k) if has_R and n else math.nan,
