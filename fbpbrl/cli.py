@@ -106,8 +106,12 @@ def strict_json(obj) -> str:
         return x
     return json.dumps(clean(obj), allow_nan=False)
 
-def overrides(pairs) -> dict:
-    "{field: value} of repeated `--set a.b=v` (v read as JSON, else as text), each checked by `set_field` on a config."
+def overrides(pairs,                # the repeated `--set` values
+              env_threads: bool = False, # the training commands: default `threads` to the environment's OMP_NUM_THREADS
+             ) -> dict:
+    """{field: value} of repeated `--set a.b=v` (v read as JSON, else as text), each checked by `set_field` on a config.
+    With `env_threads` and no `--set threads=N`, an `OMP_NUM_THREADS` in the environment sets `threads`: the run
+    sets torch's threads from its config, so quick's 2 would otherwise override the environment's 1."""
     out, probe = {}, get_config("smoke")
     for s in pairs:
         k, eq, v = s.partition("=")
@@ -116,6 +120,9 @@ def overrides(pairs) -> dict:
         except json.JSONDecodeError: val = v
         set_field(probe, k, val, f"--set {s}")                     # an unknown field, a wrong type or range: refused here
         out[k] = val
+    env = os.environ.get("OMP_NUM_THREADS", "")
+    if env_threads and "threads" not in out and env.isdigit() and int(env) > 0:
+        out["threads"] = int(env)
     return out
 
 def _both(resume, overwrite):
@@ -205,7 +212,7 @@ class Pretrain(_Command):
     def run(self):
         from fbpbrl import api
         from fbpbrl.runs import read_manifest
-        ov, ds = overrides(self.set), None
+        ov, ds = overrides(self.set, env_threads=True), None
         domain = self.domain
         if domain is None: ds = api.open_data(self.data, progress=True); domain = ds.domain
         cfg = get_config(self.preset, domain, self.seed)
@@ -322,7 +329,7 @@ class Finetune(_PrefsInput, _Command):
 
     def run(self):
         from fbpbrl import api
-        ov = overrides(self.set)
+        ov = overrides(self.set, env_threads=True)
         if self.steps is not None and self.steps < 0: raise ConfigError(f"--steps {self.steps}: expected an integer ≥ 0")
         _run_out(Path(self.out), self.resume, self.overwrite)
         if self.tensorboard: os.environ["FBPBRL_TENSORBOARD"] = "1"
