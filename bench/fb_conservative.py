@@ -43,8 +43,7 @@ from pathlib import Path
 import torch
 
 import fbpbrl.fb as fb
-from fbpbrl.api import pretrain
-from fbpbrl.config import set_field
+from fbpbrl.api import config_for, pretrain
 from fbpbrl.core import read_csv, repo_root
 from fbpbrl.zoo import write_curve
 
@@ -59,16 +58,13 @@ def update_cost(domain: str, preset: str, threads: int, vc: dict, blocks: int = 
     "Seconds per update of plain FB and of FB with the penalty `vc` (fb.* overrides), interleaved in blocks on one fixed batch; their ratio per block."
     import statistics
     import numpy as np
-    from fbpbrl.config import get_config
     from fbpbrl.envs import action_dim, obs_dim
     torch.set_num_threads(threads)
-    cfg = get_config(preset, domain, 0)
+    cfg, cfg_vc = config_for(preset, domain, 0), config_for(preset, domain, 0, vc)
     o, a, n = obs_dim(domain), action_dim(domain), cfg.fb.batch_size
     g = np.random.default_rng(0)
     batch = {"obs": g.standard_normal((n, o)).astype(np.float32), "action": g.uniform(-1, 1, (n, a)).astype(np.float32),
              "next_obs": g.standard_normal((n, o)).astype(np.float32), "discount": np.ones((n, 1), np.float32)}
-    cfg_vc = get_config(preset, domain, 0)
-    for k, v in vc.items(): set_field(cfg_vc, k, v)
     agents = [fb.FBAgent(fb.FBModel(o, a, c.fb, seed=0), c.fb, seed=0) for c in (cfg, cfg_vc)]
     for ag in agents:
         for _ in range(20): ag.update(batch)          # warm-up
