@@ -34,7 +34,7 @@ from .data import (EPISODE_LEN, FIELDS, DataError, Dataset, build_cache, episode
 
 # %% auto #0
 __all__ = ['PORTABLE_NUMERICS', 'NUMERICS', 'ALGOS', 'STICKY_MAX_HOLD', 'ExplorerActor', 'ExplorerCritic', 'RunningMoments',
-           'RNDExplorer', 'EpisodeReplay', 'portable_numerics', 'collect']
+           'explorer_settings', 'RNDExplorer', 'EpisodeReplay', 'portable_numerics', 'collect']
 
 # %% ../nbs/08_collect.ipynb #377ca752
 def _mlp(inp: int, hidden: int, out: int, layers: int = 2) -> nn.Sequential:
@@ -76,6 +76,10 @@ class RunningMoments:
     def load(self, s): self.mean, self.var, self.count = np.array(s["mean"]), np.array(s["var"]), s["count"]
 
 # %% ../nbs/08_collect.ipynb #28334b13
+def explorer_settings(cfg: DataConfig) -> dict:
+    "The `DataConfig` fields that decide what the RND explorer does: all but `episodes`, which says only how many to collect."
+    return {k: v for k, v in asdict(cfg).items() if k != "episodes"}
+
 class RNDExplorer:
     "URLB-style reward-free explorer: an RND intrinsic reward maximised by DDPG with clipped double Q."
     def __init__(self, obs_dim: int, action_dim: int,
@@ -155,7 +159,7 @@ class RNDExplorer:
         opt_t, opt_j = optims_state(self.opt)
         meta = {"steps": self.steps, "updates": self.updates, "obs_moments": self.obs_moments.state(),
                 "err_moments": self.err_moments.state(), "act_gen": np_rng_state(self.act_gen),
-                "replay_gen": np_rng_state(self.replay_gen), "config": asdict(self.cfg), **extra}
+                "replay_gen": np_rng_state(self.replay_gen), "config": explorer_settings(self.cfg), **extra}
         return write_state(path, {"weights": weights, "optim": opt_t, "rng": {"torch_gen": self.torch_gen.get_state()}}, meta,
                            kind="rnd-explorer", step=self.steps, json={"optim": opt_j})
 
@@ -165,8 +169,9 @@ class RNDExplorer:
         st = read_state(path, kind="rnd-explorer", need=("weights.safetensors", "optim.safetensors", "optim.json", "rng.safetensors"))
         info, mf = st.meta, path / "state.json"
         for k in ("config", "steps", "updates", "obs_moments", "err_moments", "act_gen", "replay_gen"): require(info, k, f"{mf}: field 'meta'")
-        if info["config"] != asdict(self.cfg):
-            raise DataError(f"{mf}: field 'config' {info['config']} differs from the explorer's {asdict(self.cfg)}")
+        saved = {k: v for k, v in info["config"].items() if k != "episodes"}   # states written before 'episodes' was left out
+        if saved != explorer_settings(self.cfg):
+            raise DataError(f"{mf}: field 'config' {saved} differs from the explorer's {explorer_settings(self.cfg)}")
         for m, mod in self._modules().items():
             try: mod.load_state_dict(unprefixed(f"{m}.", st.tensors["weights"]))
             except RuntimeError as e: raise CheckpointError(f"{path / 'weights.safetensors'}: module '{m}' does not fit ({str(e)[:200]})") from None
@@ -312,7 +317,7 @@ def collect(domain: str,             # 'walker' | 'cheetah' | 'quadruped' | 'poi
     lock = hold_folder(out, "another process is collecting into this folder", ConfigError)   # one collector per folder (released on return)
     clean_temp(out, ("buffer",))                                      # what a killed collection left half-written
     info = {"domain": domain, "algo": algo, "task": task, "task_id": f"{domain}_{task}", "seed": seed,
-            "episode_len": T, "explorer": asdict(cfg) if algo == "rnd" else None,
+            "episode_len": T, "explorer": explorer_settings(cfg) if algo == "rnd" else None,
             "numerics": numerics, "torch_kernels": torch.backends.cpu.get_cpu_capability(), "libc": " ".join(platform.libc_ver())}
     ip = out / "collection.json"
     if ip.is_file():
@@ -320,6 +325,8 @@ def collect(domain: str,             # 'walker' | 'cheetah' | 'quadruped' | 'poi
         if "numerics" not in old:
             raise DataError(f"{ip}: has no field 'numerics': it was collected before collections recorded their "
                             f"numerics, with this machine's float kernels; delete it (or collect into another folder)")
+        if isinstance(old.get("explorer"), dict):   # written before 'episodes' was left out: how many is no part of the explorer
+            old["explorer"] = {k: v for k, v in old["explorer"].items() if k != "episodes"}
         for key, v in info.items():
             if old.get(key) != v:
                 raise DataError(f"{ip}: field '{key}' is {old.get(key)!r} but this call asks for {v!r}; "
