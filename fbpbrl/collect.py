@@ -76,9 +76,10 @@ class RunningMoments:
     def load(self, s): self.mean, self.var, self.count = np.array(s["mean"]), np.array(s["var"]), s["count"]
 
 # %% ../nbs/08_collect.ipynb #28334b13
-def explorer_settings(cfg: DataConfig) -> dict:
+def explorer_settings(cfg: DataConfig | dict, # the config, or a record of it (older records include `episodes`)
+                     ) -> dict:
     "The `DataConfig` fields that decide what the RND explorer does: all but `episodes`, which says only how many to collect."
-    return {k: v for k, v in asdict(cfg).items() if k != "episodes"}
+    return {k: v for k, v in (asdict(cfg) if isinstance(cfg, DataConfig) else cfg).items() if k != "episodes"}
 
 class RNDExplorer:
     "URLB-style reward-free explorer: an RND intrinsic reward maximised by DDPG with clipped double Q."
@@ -169,9 +170,9 @@ class RNDExplorer:
         st = read_state(path, kind="rnd-explorer", need=("weights.safetensors", "optim.safetensors", "optim.json", "rng.safetensors"))
         info, mf = st.meta, path / "state.json"
         for k in ("config", "steps", "updates", "obs_moments", "err_moments", "act_gen", "replay_gen"): require(info, k, f"{mf}: field 'meta'")
-        saved = {k: v for k, v in info["config"].items() if k != "episodes"}   # states written before 'episodes' was left out
-        if saved != explorer_settings(self.cfg):
-            raise DataError(f"{mf}: field 'config' {saved} differs from the explorer's {explorer_settings(self.cfg)}")
+        saved, mine = info["config"], explorer_settings(self.cfg)
+        if isinstance(saved, dict): saved = explorer_settings(saved)   # also states written with 'episodes'
+        if saved != mine: raise DataError(f"{mf}: field 'config' {saved} differs from the explorer's {mine}")
         for m, mod in self._modules().items():
             try: mod.load_state_dict(unprefixed(f"{m}.", st.tensors["weights"]))
             except RuntimeError as e: raise CheckpointError(f"{path / 'weights.safetensors'}: module '{m}' does not fit ({str(e)[:200]})") from None
@@ -325,8 +326,7 @@ def collect(domain: str,             # 'walker' | 'cheetah' | 'quadruped' | 'poi
         if "numerics" not in old:
             raise DataError(f"{ip}: has no field 'numerics': it was collected before collections recorded their "
                             f"numerics, with this machine's float kernels; delete it (or collect into another folder)")
-        if isinstance(old.get("explorer"), dict):   # written before 'episodes' was left out: how many is no part of the explorer
-            old["explorer"] = {k: v for k, v in old["explorer"].items() if k != "episodes"}
+        if isinstance(old.get("explorer"), dict): old["explorer"] = explorer_settings(old["explorer"])   # older records hold 'episodes'
         for key, v in info.items():
             if old.get(key) != v:
                 raise DataError(f"{ip}: field '{key}' is {old.get(key)!r} but this call asks for {v!r}; "
