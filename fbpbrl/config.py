@@ -235,9 +235,8 @@ LEGACY_FIELDS = {   # fields added after configs were first saved → the value 
     "bt.epochs": lambda c: 0,                  # the fixed schedule of bt.steps updates
     "bt.stop_acc": lambda c: 0.968,            # unused with epochs = 0
     "bt.warmup_steps": lambda c: c.fb.steps,   # FB-BT-FT started from the final pre-trained model
-    **{f"fb.{k}": (lambda v: lambda c: v)(v)   # plain FB: no value-conservative penalty (vc_alpha = 0; the rest unused)
-       for k, v in dict(vc_alpha=0.0, vc_target=5.0, vc_lagrange=True, vc_alpha_lr=1e-3, vc_alpha_min=1e-3, vc_alpha_max=1e3,
-                        vc_states=32, vc_uniform=4, vc_policy=3).items()},
+    **{f"fb.{f.name}": (lambda v: lambda c: v)(0.0 if f.name == "vc_alpha" else f.default)   # plain FB: no value-conservative
+       for f in dataclasses.fields(FBConfig) if f.name.startswith("vc_")},                     # penalty (vc_alpha = 0; the rest unused)
 }
 
 def _get(cfg, dotted: str):
@@ -263,11 +262,8 @@ def config_from_dict(d: dict, # nested dict, e.g. parsed JSON
         raise ConfigError(f"{src}: field '{missing[0]}' missing ({len(missing)} in all); a file written by an older version "
                           f"can be read with load_config(path, upgrade=True), which fills them from its preset {cfg.preset!r}")
     if missing:                                                             # the documented upgrade path, never silent
-        base = get_config(cfg.preset, cfg.domain, cfg.seed)
-        for name in missing:
-            obj = base
-            for part in name.split("."): obj = getattr(obj, part)
-            set_field(cfg, name, obj, src)
+        base = today if today is not None else get_config(cfg.preset, cfg.domain, cfg.seed)
+        for name in missing: set_field(cfg, name, _get(base, name), src)
         warnings.warn(f"{src}: filled {len(missing)} missing field(s) from preset {cfg.preset!r}: {', '.join(missing)}", stacklevel=2)
     return check_config(cfg, src)
 
