@@ -303,41 +303,46 @@ def train_bt_reward(dataset,            # .observation, .episode_len (and .actio
                     seed: int = 0,
                     progress: bool = True,
                     inputs: str = "next_obs", # 'obs_action': r̂(s, a) (paper, authors' code; FB-BT-T/FT); 'next_obs': r̂(s′) (MR, OPRL)
+                    pair_loss=None,     # (R1, R2, y) → mean loss over pairs; None: BT's logistic loss, a tie as p = ½ (LiRE passes its linear score's)
+                    stream: str = "bt-batches", # name of the batch-order random stream (`fbpbrl.core.rng`)
+                    device="cpu",       # where the ensemble trains (batches are gathered on the CPU); returned on the CPU
                    ) -> tuple[RewardEnsemble, list[float]]:
     "Fit the BT reward ensemble (MLP, or transformer with a `BTEnsembleConfig`) on preference pairs; returns the model (with a `fit` dict: schedule, epochs, accuracies) and its loss per step."
     cfg = cfg or BTConfig()
     if inputs not in INPUTS: raise ConfigError(f"train_bt_reward: argument 'inputs' is {inputs!r}; choose one of {INPUTS}")
     obs_dim = dataset.observation.shape[1]
     action_dim = dataset.action.shape[1] if inputs == "obs_action" else 0
-    model = make_reward_ensemble(cfg, obs_dim, action_dim, seed)          # cfg.arch: 'mlp' (a plain BTConfig) or 'transformer'
+    model = make_reward_ensemble(cfg, obs_dim, action_dim, seed).to(device)   # cfg.arch: 'mlp' (a plain BTConfig) or 'transformer'
     tf = isinstance(model, TransformerRewardEnsemble)
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
     check_starts(prefs, dataset)
     rows1 = segment_rows(prefs.starts1, prefs.k, dataset.episode_len)  # n × k next-state rows
     rows2 = segment_rows(prefs.starts2, prefs.k, dataset.episode_len)
-    labels = torch.as_tensor(np.asarray(prefs.labels), dtype=torch.float32)
+    labels = torch.as_tensor(np.asarray(prefs.labels), dtype=torch.float32, device=device)
+    if pair_loss is None: pair_loss = lambda R1, R2, y: logistic_pref_loss(R1 - R2, y, ties="soft")   # a tie counts once
     starts = np.stack([np.asarray(prefs.starts1), np.asarray(prefs.starts2)], 1)   # n × 2 (the transformer's windows)
-    gen, n, k, M = rng(seed, "bt-batches"), len(labels), prefs.k, cfg.members
+    gen, n, k, M = rng(seed, stream), len(labels), prefs.k, cfg.members
     losses, accs = [], []
 
     def step(idx):                                                         # idx: M × m pair indices, one row per member
         m = idx.shape[1]
         if tf:                                                             # each segment with its episode's prefix tokens
             x, valid = _window_inputs(dataset, starts[idx], k, model.prefix, action_dim)   # M × m × 2 × (P + k) × in
+            x, valid = x.to(device), valid.to(device)
             L = model.prefix + k
             r = model(x.reshape(M, m * 2, L, -1), valid.reshape(M, m * 2, L))[..., model.prefix:].reshape(M, m, 2, k)
         else:
             rows = np.stack([rows1[idx], rows2[idx]], axis=2)              # M × m × 2 × k
-            r = model(transition_inputs(dataset, rows, action_dim).reshape(M, m * 2 * k, -1)).reshape(M, m, 2, k)
+            r = model(transition_inputs(dataset, rows, action_dim).to(device).reshape(M, m * 2 * k, -1)).reshape(M, m, 2, k)
         R = r.sum(-1)                                                      # M × m × 2 predicted returns
-        y = labels[torch.as_tensor(idx)]                                   # M × m
-        loss = sum(logistic_pref_loss(R[j, :, 0] - R[j, :, 1], y[j], ties="soft") for j in range(M))   # a tie counts once
+        y = labels[torch.as_tensor(idx, device=device)]                    # M × m
+        loss = sum(pair_loss(R[j, :, 0], R[j, :, 1], y[j]) for j in range(M))
         opt.zero_grad(set_to_none=True); loss.backward(); opt.step()
         losses.append(loss.item() / M)
         with torch.no_grad():                                              # per member: strict pairs ranked right, strict pairs
             strict = y != 0
             right = (torch.sign(R[..., 0] - R[..., 1]) == torch.sign(y)) & strict
-        return right.sum(1).numpy(), strict.sum(1).numpy()
+        return right.sum(1).cpu().numpy(), strict.sum(1).cpu().numpy()
 
     if cfg.epochs == 0:                                                    # the fixed schedule: bt.steps random batches
         for _ in tqdm(range(cfg.steps), desc="BT reward model", disable=not progress, mininterval=1):
@@ -351,6 +356,7 @@ def train_bt_reward(dataset,            # .observation, .episode_len (and .actio
             accs.append((right / strict).tolist() if strict.min() > 0 else [math.nan] * M)
             if min(accs[-1]) >= cfg.stop_acc: break                       # NaN (no strict pair) never stops early
     if tf: model.eval()                                                    # dropout off from here on
+    model = model.cpu()
     model.fit = {"inputs": inputs, "arch": "transformer" if tf else "mlp", "schedule": "epochs" if cfg.epochs else "steps", "epochs": len(accs), "steps": len(losses),
                  "train_acc": accs, "stopped_early": bool(cfg.epochs and len(accs) < cfg.epochs)}
     return model, losses

@@ -23,9 +23,9 @@ from .data import segment_rows
 from .prefs import PreferenceSet, label_stats, pbrl_pairs
 from .bt import train_bt_reward
 from .iql import check_rules, config_from_dict_strict, set_fields
-from .mr import MR_RULES, MRConfig, run_mr, with_arch_fields
+from .mr import MR_RULES, MRConfig, open_run_folder, run_mr, with_arch_fields
 from .queries import (QUERY_RULES, QueryConfig, ScriptedTeacher, _first_difference, _int_seed, check_query_run,
-                            disagreement, ensemble_pref_probs, open_query_folder, oprl_config, query_schedule, saved_queries)
+                            disagreement, ensemble_pref_probs, oprl_config, query_schedule, saved_queries)
 
 # %% auto #0
 __all__ = ['EMBED_RULES', 'CLARIFY_RULES', 'EMBED_PRESETS', 'SegmentEncoder', 'sq_dist', 'ambiguity_loss', 'quadrilateral_loss',
@@ -333,7 +333,7 @@ def run_clarify(dataset,                    # an fbpbrl Dataset
     check_rules(cfg, CLARIFY_RULES, str(cfg_file))
     q = cfg.queries
     sched = check_query_run(cfg, cfg_file)                             # refused before anything is written
-    open_query_folder(out_dir, cfg_file, cfg, resume, "a CLARIFY run", clarify_config_from_dict, _clarify_differences)
+    open_run_folder(out_dir, cfg, None, resume, "a CLARIFY run", clarify_config_from_dict, _clarify_differences, cfg_name=cfg_file.name)
     saved = saved_queries(q_file, q_info, dataset, task, seed, "clarify", q.budget) if resume else None
     if saved: prefs, info = saved
     else:

@@ -25,7 +25,7 @@ from .evaluate import reward_sample, rollout
 from .prefs import PreferenceSet, check_starts, corrupt_labels, domain_of, pbrl_pairs, teacher_labels
 from .human_labels import ranked_pairs
 from .losses import logistic_pref_loss, soft_label
-from .bt import RewardEnsemble
+from .bt import RewardEnsemble, train_bt_reward
 from .mr import check_prefs_dataset, open_run_folder, prefs_digest, relabel_rewards, rescale_rewards
 from .iql import (IQL_RULES, IQLConfig, Transitions, check_rules, config_from_dict_strict, field_differences, iql_config, iql_differences,
                         set_fields, train_iql)
@@ -169,33 +169,19 @@ def lire_pref_loss(R1: torch.Tensor,      # n predicted returns Σ r̂ of the fi
 # %% ../nbs/12d_lire.ipynb #9cf47cc3
 def train_lire_reward(dataset,              # .observation, .episode_len (segments' rows)
                       prefs,                # .starts1, .starts2, .labels, .k
-                      cfg: BTConfig | None = None, # members, hidden, layers, lr, batch, steps
+                      cfg: BTConfig | None = None, # members, hidden, layers, lr, batch, and the schedule: epochs, stop_acc (or steps)
                       score: str = "linear",# 'linear' (LiRE) or 'exp'
                       seed: int = 0,
                       progress: bool = True,
                       device="cpu",         # where the ensemble trains (the batches are gathered on the CPU); returned on the CPU
                      ) -> tuple[RewardEnsemble, list[float]]:
-    "Fit the reward ensemble with LiRE's score function; returns the model and its loss per step (mean over members)."
+    "Fit the reward ensemble with LiRE's score function on the BT trainer's schedule; returns the model (with its `fit` dict) and its loss per step (mean over members)."
     cfg = cfg or BTConfig()
     if score not in SCORES: raise ConfigError(f"train_lire_reward: argument 'score' is {score!r}; choose one of {SCORES}")
     if len(prefs) == 0: raise PreferenceError("train_lire_reward: the preference set has no pairs")
-    check_starts(prefs, dataset)
-    obs_dim, k, M = dataset.observation.shape[1], prefs.k, cfg.members
-    model = RewardEnsemble(obs_dim, M, cfg.hidden, cfg.layers, seed).to(device)
-    opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
-    rows1 = segment_rows(prefs.starts1, k, dataset.episode_len)           # n × k
-    rows2 = segment_rows(prefs.starts2, k, dataset.episode_len)
-    labels = torch.as_tensor(np.asarray(prefs.labels), dtype=torch.float32, device=device)
-    gen, n, losses = rng(seed, "lire-batches"), len(labels), []
-    for _ in tqdm(range(cfg.steps), desc="LiRE reward model", disable=not progress, mininterval=1):
-        idx = gen.integers(0, n, size=(M, cfg.batch))                      # M × batch pair indices
-        rows = np.stack([rows1[idx], rows2[idx]], axis=2)                  # M × batch × 2 × k
-        obs = torch.as_tensor(np.asarray(dataset.observation[rows.reshape(-1)]), dtype=torch.float32).to(device)
-        R = model(obs.reshape(M, -1, obs_dim)).reshape(M, cfg.batch, 2, k).sum(-1)   # M × batch × 2 predicted returns
-        loss = sum(lire_pref_loss(R[m, :, 0], R[m, :, 1], labels[idx[m]], k, score) for m in range(M))
-        opt.zero_grad(set_to_none=True); loss.backward(); opt.step()
-        losses.append(loss.item() / M)
-    return model.cpu(), losses
+    k = prefs.k
+    return train_bt_reward(dataset, prefs, cfg, seed, progress, inputs="next_obs", stream="lire-batches", device=device,
+                           pair_loss=lambda R1, R2, y: lire_pref_loss(R1, R2, y, k, score))
 
 # %% ../nbs/12d_lire.ipynb #2ebc8627
 @dataclass
@@ -287,10 +273,12 @@ def run_lire(dataset,                    # an fbpbrl.data.Dataset (observation, 
     with Timer() as t:                                                     # 2. the reward model
         rm_dir = out_dir / "lire_reward"
         if (rm_dir / "state.json").is_file():
-            rm, losses = RewardEnsemble.load(rm_dir), read_json(out_dir / "reward_losses.json")["losses"]
+            saved = read_json(out_dir / "reward_losses.json")
+            rm, losses, fit = RewardEnsemble.load(rm_dir), saved["losses"], saved.get("fit")
         else:
             rm, losses = train_lire_reward(dataset, prefs, cfg.bt, cfg.score, seed, progress, pick_device(cfg.reward_device))
-            atomic_write_json(out_dir / "reward_losses.json", {"losses": losses}); rm.save(rm_dir)   # the folder last: it marks the stage done
+            fit = {k: rm.fit[k] for k in ("schedule", "epochs", "steps", "stopped_early", "train_acc")}   # how long it trained, and why it stopped
+            atomic_write_json(out_dir / "reward_losses.json", {"losses": losses, "fit": fit}); rm.save(rm_dir)   # the folder last: it marks the stage done
     times["reward_s"] = t.seconds
     with Timer() as t:                                                     # 3. relabel every transition (MR's)
         r_hat = relabel_rewards(rm.cpu(), dataset, cfg.relabel_chunk, progress)
@@ -313,6 +301,7 @@ def run_lire(dataset,                    # an fbpbrl.data.Dataset (observation, 
                                     "n_tie_pairs", "pairs_per_label", "agree_with_clean_teacher") if k in info}
     lire = {"mean": final.mean, "std": final.std, "returns": final.returns.tolist(), "iql_steps": agent.step,
             "reward_final_loss": float(np.mean(losses[-50:])) if losses else None, "score": cfg.score,
+            "reward_fit": None if fit is None else {k: v for k, v in fit.items() if k != "train_acc"},
             "rlt": rlt, "prefs_given": run_info["prefs_sha256"] != "scripted"}
     if diagnostics:
         obs_s, r_s = reward_sample(dataset, task, 2000, eval_seed(seed, "bt_scatter"))

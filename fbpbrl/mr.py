@@ -112,29 +112,35 @@ def prefs_digest(prefs) -> str:
                    np.asarray(prefs.labels, np.float32), np.int64(prefs.k))
 
 def open_run_folder(out_dir: Path,       # the baseline's run folder
-                    cfg,                 # its config dataclass (saved as config.json)
-                    run_info: dict,      # what must match on resume (saved as run.json): task, seed, data, prefs
+                    cfg,                 # its config dataclass (saved as `cfg_name`)
+                    run_info: dict | None, # what must match on resume (saved as run.json): task, seed, data, prefs; None: no run.json
                     resume: bool,
                     what: str,           # e.g. 'an MR run', for the message
-                    from_dict,           # config.json → config (strict)
+                    from_dict,           # config file → config (strict)
                     differences,         # (saved, cfg) → list of fields that may not change
-                    done_at: tuple,      # (method key, step field) of a finished results.json
-                    total: int):         # the steps this call asks for
-    "Check a baseline run folder against this call (resume only when config and run.json agree); returns the finished results, or None after writing config.json and run.json."
-    cfg_file, info_file, res_file = out_dir / "config.json", out_dir / "run.json", out_dir / "results.json"
-    if cfg_file.is_file() or info_file.is_file():
+                    done_at: tuple | None = None, # (method key, step field) of a finished results.json; None: never finished here
+                    total: int | None = None,     # the steps this call asks for
+                    cfg_name: str = "config.json", # the config file's name (OPRL, CLARIFY: oprl_config.json, clarify_config.json)
+                   ):
+    "Check a baseline run folder against this call (resume only when its config and run.json agree); returns the finished results, or None after writing the config and run.json."
+    cfg_file, res_file = out_dir / cfg_name, out_dir / "results.json"
+    info_file = out_dir / "run.json" if run_info is not None else None
+    if cfg_file.is_file() or (info_file is not None and info_file.is_file()):
         if not resume: raise CheckpointError(f"{out_dir}: already holds {what}; resume it (resume=True), or use another folder")
         saved = from_dict(read_json(cfg_file), str(cfg_file))
-        if differences(saved, cfg): raise ConfigError(f"{cfg_file}: the run does not match the config ({'; '.join(differences(saved, cfg))})")
-        got = read_json(info_file)
-        bad = [k for k in run_info if got.get(k) != run_info[k]]
-        if bad: raise (PreferenceError if bad[0] == "prefs_sha256" else CheckpointError)(
-            f"{info_file}: field '{bad[0]}' is {str(got.get(bad[0]))[:24]!r}, this call's is {str(run_info[bad[0]])[:24]!r}; use another folder")
-        if res_file.is_file():
+        diff = differences(saved, cfg)
+        if diff: raise ConfigError(f"{cfg_file}: the run does not match the config ({'; '.join(diff)})")
+        if info_file is not None:
+            got = read_json(info_file)
+            bad = [k for k in run_info if got.get(k) != run_info[k]]
+            if bad: raise (PreferenceError if bad[0] == "prefs_sha256" else CheckpointError)(
+                f"{info_file}: field '{bad[0]}' is {str(got.get(bad[0]))[:24]!r}, this call's is {str(run_info[bad[0]])[:24]!r}; use another folder")
+        if done_at is not None and res_file.is_file():
             done = read_json(res_file)
             if done.get("result", {}).get("methods", {}).get(done_at[0], {}).get(done_at[1]) == total: return done
     out_dir.mkdir(parents=True, exist_ok=True)
-    atomic_write_json(cfg_file, dataclasses.asdict(cfg)); atomic_write_json(info_file, run_info)
+    atomic_write_json(cfg_file, dataclasses.asdict(cfg))
+    if info_file is not None: atomic_write_json(info_file, run_info)
     return None
 
 def check_prefs_dataset(prefs,     # a PreferenceSet (its dataset_fingerprint, source)

@@ -23,13 +23,13 @@ from .cpts import design
 from .prefs import PreferenceSet, corrupt_labels, domain_of, label_stats, pbrl_pairs, teacher_labels
 from .bt import RewardEnsemble, TransformerRewardEnsemble, require_finite_rewards, segment_rewards, train_bt_reward
 from .iql import check_rules, config_from_dict_strict, set_fields
-from .mr import MR_RULES, MRConfig, check_bt_arch, mr_config, run_mr, with_arch_fields
+from .mr import MR_RULES, MRConfig, check_bt_arch, mr_config, open_run_folder, run_mr, with_arch_fields
 
 # %% auto #0
 __all__ = ['QUERY_RULES', 'OPRL_RULES', 'QUERY_PRESETS', 'OPRL_IQL_STEPS', 'ScriptedTeacher', 'query_schedule', 'disagreement',
            'ensemble_pref_probs', 'oprl_queries', 'Design', 'greedy_design', 'coverage', 'pair_features',
            'fb_active_queries', 'QueryConfig', 'OPRLConfig', 'oprl_config', 'oprl_config_from_dict', 'check_query_run',
-           'open_query_folder', 'saved_queries', 'run_oprl']
+           'saved_queries', 'run_oprl']
 
 # %% ../nbs/12c_queries.ipynb #24629cb0
 class ScriptedTeacher:
@@ -317,23 +317,6 @@ def check_query_run(cfg,                  # an OPRLConfig or ClarifyConfig (its 
     check_bt_arch(bt, f"{cfg_file} (section 'mr')")
     return sched
 
-def open_query_folder(out_dir: Path,      # the run's folder
-                      cfg_file: Path,     # its config file (e.g. out_dir/oprl_config.json)
-                      cfg,                # the run's config dataclass
-                      resume: bool,
-                      what: str,          # e.g. 'an OPRL run', for the message
-                      from_dict,          # config file → config (strict)
-                      differences,        # (saved, cfg) → list of the fields a run in progress cannot take
-                     ):
-    "Check an active-query run's folder against this call (a resume only when its config agrees), then write the config."
-    if cfg_file.is_file():
-        if not resume: raise CheckpointError(f"{out_dir}: already holds {what}; resume it (resume=True), or use another folder")
-        saved = from_dict(read_json(cfg_file), str(cfg_file))
-        diff = differences(saved, cfg)
-        if diff: raise ConfigError(f"{cfg_file}: the run does not match the config ({'; '.join(diff)})")
-    out_dir.mkdir(parents=True, exist_ok=True)
-    atomic_write_json(cfg_file, dataclasses.asdict(cfg))
-
 def saved_queries(q_file: Path, q_info: Path, # a query run's queries.npz and queries.json
                   dataset, task: str, seed: int, protocol: str, budget: int, # what this call would select
                  ):
@@ -361,7 +344,7 @@ def run_oprl(dataset,                    # an fbpbrl Dataset
     cfg_file, q_file, q_info = out_dir / "oprl_config.json", out_dir / "queries.npz", out_dir / "queries.json"
     q = cfg.queries
     sched = check_query_run(cfg, cfg_file)                             # refused before anything is written
-    open_query_folder(out_dir, cfg_file, cfg, resume, "an OPRL run", oprl_config_from_dict, _oprl_differences)
+    open_run_folder(out_dir, cfg, None, resume, "an OPRL run", oprl_config_from_dict, _oprl_differences, cfg_name=cfg_file.name)
     saved = saved_queries(q_file, q_info, dataset, task, seed, "oprl", q.budget) if resume else None
     if saved: prefs, info = saved
     else:
