@@ -453,8 +453,8 @@ def baseline_params(w):
 
 def baseline_deps(w):
     """25_baselines' own imports, and the one baseline module (with what it imports) that this method runs: the same
-    files as the code digest the stage records (25_baselines' `code_digest`). `fbpbrl.zoo`, which the stage imports
-    only to adopt or compare a shipped result, is left out with what it alone brings in (`fb`), so an FB-only edit
+    files as the code digest the stage records (`fbpbrl.zoo.code_digest`). `fbpbrl.zoo`, which the stage imports
+    to find that digest and to adopt a shipped result, is left out with what it alone brings in (`fb`), so an FB-only edit
     re-runs no baseline stage."""
     shared = code_deps("25_baselines.ipynb", leave_out=[*BASELINE_MODULES.values(), "zoo"])
     return sorted(set(shared) | set(module_deps([BASELINE_MODULES[w.method]])))

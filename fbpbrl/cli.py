@@ -413,13 +413,23 @@ class Zoo(_Command):
 
 @dataclass(kw_only=True)
 class ShipResults(_Command):
-    """Ship finished stage results (results/baseline_*.json) into zoo/results/, so that a later checkout adopts them instead of training again (only where the code, data and settings are the same)."""
-    files: Annotated[tuple[Path, ...], tyro.conf.Positional, tyro.conf.arg(metavar="FILE [FILE ...]", help_behavior_hint="(required, one or more)")]   # the result files
+    """Ship finished stage results (results/baseline_*.json) into zoo/results/, so that a later checkout adopts them instead of training again (only where the code, data and settings are the same); with --check, say which shipped results this checkout's code made."""
+    files: Annotated[tuple[Path, ...], tyro.conf.Positional, tyro.conf.arg(metavar="[FILE ...]")] = ()   # the result files (with --check: default every shipped one)
     zoo: Path | None = None        # the zoo folder (default: this checkout's zoo/)
+    check: bool = False            # ship nothing: one line per shipped result, adoptable or stale by its code; exit status 1 if any is stale
 
     def run(self):
-        from fbpbrl.zoo import ship_results
-        print(strict_json([str(p) for p in ship_results(self.files, self.zoo)]))
+        from fbpbrl.zoo import check_results, ship_results
+        if not self.check:
+            print(strict_json([str(p) for p in ship_results(self.files, self.zoo)])); return
+        rows = check_results(self.files or None, self.zoo)
+        for r in rows:
+            why = "" if r["same_code"] else (f" ({', '.join(r['changed'])} changed)" if r["changed"] else " (the result does not list its files)")
+            print(f"{r['file']}: {'adoptable by its code' if r['same_code'] else 'stale, made by other code' + why} (made at {r['made_at']})")
+        stale = sum(not r["same_code"] for r in rows)
+        print(f"{len(rows) - stale} of {len(rows)} shipped results were made by this checkout's code; {stale} stale"
+              " (data, pairs and settings are compared when a stage runs)")
+        if stale: sys.exit(1)
 
 COMMANDS = {"collect": Collect, "pretrain": Pretrain, "prefs": Prefs, "label": Label, "cpts": Cpts, "finetune": Finetune,
             "eval": Eval, "reproduce": Reproduce, "zoo": Zoo, "ship-results": ShipResults}

@@ -19,9 +19,9 @@ from .runs import Run, latest_checkpoint, load_optims_state, read_manifest, read
 from .fb import _OPTIMS, CKPT_KIND, FBAgent, FBModel, _load_module, fb_differences, save_checkpoint
 
 # %% auto #0
-__all__ = ['ZOO_KIND', 'DTYPES', 'SHIPPABLE', 'SHIPPABLE_CONFIG', 'zoo_root', 'export_zoo', 'convert_zoo', 'fits', 'fitting',
-           'find_zoo', 'install_zoo', 'origin', 'other_data', 'use_zoo', 'cpu_model', 'write_curve', 'export_run',
-           'zoo_readme', 'ship_results', 'results_readme']
+__all__ = ['ZOO_KIND', 'DTYPES', 'BASELINE_MODULES', 'SHIPPABLE', 'SHIPPABLE_CONFIG', 'zoo_root', 'export_zoo', 'convert_zoo',
+           'fits', 'fitting', 'find_zoo', 'install_zoo', 'origin', 'other_data', 'use_zoo', 'cpu_model', 'write_curve',
+           'export_run', 'zoo_readme', 'code_digest', 'ship_results', 'check_results', 'results_readme']
 
 # %% ../nbs/10a_zoo.ipynb #60c94444
 ZOO_KIND = "fb-zoo"
@@ -271,6 +271,37 @@ def zoo_readme(root=None) -> Path:
     return root / "README.md"
 
 
+# %% ../nbs/10a_zoo.ipynb #c0de5a02
+BASELINE_MODULES = {"mr": "fbpbrl.mr", "oprl": "fbpbrl.queries", "lire": "fbpbrl.lire", "dppo": "fbpbrl.dppo",
+                    "clarify": "fbpbrl.clarify", "oppo": "fbpbrl.oppo"}    # a baseline → the module its stage runs (25_baselines)
+
+_DIGEST_SCRIPT = """
+import hashlib, importlib, json, sys
+from pathlib import Path
+sys.path.insert(0, sys.argv[1])                   # the package the caller uses, not another copy on the path
+importlib.import_module(sys.argv[2])
+files = sorted({Path(m.__file__) for n, m in list(sys.modules.items())
+                if (n == "fbpbrl" or n.startswith("fbpbrl.")) and getattr(m, "__file__", None)})
+h, each = hashlib.sha256(), {}
+for f in files:
+    b = f.read_bytes(); h.update(f.name.encode() + b"\\0" + b); each[f.name] = hashlib.sha256(b).hexdigest()
+print(json.dumps({"sha256": h.hexdigest(), "files": each}))
+"""
+
+def code_digest(module: str,   # a module of the package, e.g. 'fbpbrl.mr' (BASELINE_MODULES)
+               ) -> tuple[str, dict]:
+    "(SHA-256, {file name: its SHA-256}) of `module`'s source and of every fbpbrl module it loads, found in a fresh Python process."
+    import json, subprocess, sys
+    import fbpbrl
+    home = str(Path(fbpbrl.__file__).resolve().parent.parent)
+    p = subprocess.run([sys.executable, "-c", _DIGEST_SCRIPT, home, module], capture_output=True, text=True)
+    if p.returncode:
+        last = (p.stderr.strip().splitlines() or [f"exit status {p.returncode}"])[-1]
+        raise ConfigError(f"code_digest: importing {module!r} failed: {last}")
+    out = json.loads(p.stdout.strip().splitlines()[-1])
+    return out["sha256"], out["files"]
+
+
 # %% ../nbs/10a_zoo.ipynb #b6725fef
 SHIPPABLE = ("method", "task_id", "code_sha256", "dataset_fingerprint", "params",   # the result fields a stage compares
              "eval_seed", "n_eval_episodes")                                       # before adopting (25_baselines)
@@ -278,11 +309,12 @@ SHIPPABLE_CONFIG = ("preset", "seed", "threads", "algo")                        
 
 def ship_results(paths,            # result files of finished stages, e.g. results/baseline_mr_walker_stand_s0.json
                  root=None,        # zoo folder (default `zoo_root()`)
+                 check_code=True,  # refuse a result whose code digest is not this checkout's (False: tests of the copying alone)
                 ) -> list[Path]:
     "Copy finished stage results into <zoo>/results/ (a later checkout adopts them instead of training again); returns the copies."
     from fbpbrl.core import atomic_write_text, read_json
     root = Path(root) if root is not None else zoo_root()
-    paths = [Path(p) for p in paths]
+    paths, digests = [Path(p) for p in paths], {}
     if not paths: raise ConfigError("ship_results: no result files given")
     for p in paths:                                   # every file checked before any is copied
         rec = read_json(p)
@@ -294,12 +326,40 @@ def ship_results(paths,            # result files of finished stages, e.g. resul
             gone = next((k for k in keys if k not in fields), None)
             if gone: raise DataError(f"{p}: field '{part}.{gone}' missing: only a result that records its code, data and settings can be shipped")
         if r.get("adopted_from"): raise DataError(f"{p}: field 'result.adopted_from' is {r['adopted_from']!r}: it is a shipped result already")
+        if r["method"] not in BASELINE_MODULES:
+            raise DataError(f"{p}: field 'result.method' is {r['method']!r}: only the results of {', '.join(BASELINE_MODULES)} are adopted")
+        if check_code and r["method"] not in digests: digests[r["method"]] = code_digest(BASELINE_MODULES[r["method"]])
+        if check_code and r["code_sha256"] != digests[r["method"]][0]:
+            raise DataError(f"{p}: field 'result.code_sha256' is not the digest of this checkout's {r['method']} code: "
+                            "made by other code, it would never be adopted (run its stage here, then ship it)")
     (root / "results").mkdir(parents=True, exist_ok=True)
     out = []
     for p in paths:
         atomic_write_text(root / "results" / p.name, p.read_text(encoding="utf-8")); out.append(root / "results" / p.name)
     results_readme(root)
     return out
+
+def check_results(paths=None,     # shipped result files (default: every file of <zoo>/results/)
+                  root=None,      # zoo folder (default `zoo_root()`)
+                 ) -> list[dict]:
+    "Whether this checkout's code made each shipped result: one row each (file, method, task_id, seed, made_at, same_code, changed)."
+    from fbpbrl.core import read_json
+    root = Path(root) if root is not None else zoo_root()
+    paths = sorted((root / "results").glob("*.json")) if paths is None else [Path(p) for p in paths]
+    digests, rows = {}, []
+    for p in paths:
+        rec = read_json(p); r = rec.get("result") if isinstance(rec, dict) else None
+        if not isinstance(r, dict) or not isinstance(r.get("code_sha256"), str):
+            raise DataError(f"{p}: field 'result.code_sha256' missing: not a shipped result")
+        if r.get("method") not in BASELINE_MODULES:
+            raise DataError(f"{p}: field 'result.method' is {r.get('method')!r}: not one of {', '.join(BASELINE_MODULES)}")
+        if r["method"] not in digests: digests[r["method"]] = code_digest(BASELINE_MODULES[r["method"]])   # once per method
+        now, files = digests[r["method"]]
+        then = r.get("code_files")                     # one SHA-256 per file, in results made since it was recorded
+        changed = None if not isinstance(then, dict) else sorted(n for n in set(then) | set(files) if then.get(n) != files.get(n))
+        rows.append({"file": p.name, "method": r["method"], "task_id": r.get("task_id"), "seed": rec.get("seed"),
+                     "made_at": _short_rev(rec.get("git_revision")), "same_code": r["code_sha256"] == now, "changed": changed})
+    return rows
 
 def _short_rev(rev) -> str:
     "'bdd09ec1b09b-dirty' → 'bdd09ec-dirty': the short revision, keeping the mark of a tree with uncommitted edits."
