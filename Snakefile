@@ -183,7 +183,13 @@ def variant_jsons():
 
 # the baselines (their rules are below): which methods, and which of their results the main table waits for
 BASELINES = ["mr", "oprl", "lire", "dppo", "clarify", "oppo"]   # a method joins once its chapter's tests pass
-BASELINE_MODULES = {"mr": "mr", "oprl": "queries", "lire": "lire", "dppo": "dppo", "clarify": "clarify", "oppo": "oppo"}
+def _baseline_modules():
+    "fbpbrl.zoo.BASELINE_MODULES (a baseline → the module its stage runs), read from zoo.py's source: the DAG imports no torch."
+    for node in ast.parse((PKG / "zoo.py").read_text()).body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "BASELINE_MODULES" for t in node.targets):
+            return {m: mod.removeprefix("fbpbrl.") for m, mod in ast.literal_eval(node.value).items()}
+    raise ValueError(f"{PKG / 'zoo.py'}: no BASELINE_MODULES assignment (the baselines' modules)")
+BASELINE_MODULES = _baseline_modules()
 def _targets():
     "The targets named on the command line: Snakemake parses the Snakefile in its own process, before its DAG settings exist."
     try: return set(workflow.dag_settings.targets)

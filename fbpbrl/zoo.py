@@ -307,6 +307,14 @@ SHIPPABLE = ("method", "task_id", "code_sha256", "dataset_fingerprint", "params"
              "eval_seed", "n_eval_episodes")                                       # before adopting (25_baselines)
 SHIPPABLE_CONFIG = ("preset", "seed", "threads", "algo")                              # and the config fields
 
+def _digest_now(p, r: dict, digests: dict | None):
+    "Check that result `r` (of file `p`) is a baseline's; return `code_digest` of that baseline's code in this checkout, found once per method (`digests`: the caller's cache; None: check only)."
+    if r.get("method") not in BASELINE_MODULES:
+        raise DataError(f"{p}: field 'result.method' is {r.get('method')!r}: only the results of {', '.join(BASELINE_MODULES)} are adopted")
+    if digests is None: return None
+    if r["method"] not in digests: digests[r["method"]] = code_digest(BASELINE_MODULES[r["method"]])
+    return digests[r["method"]]
+
 def ship_results(paths,            # result files of finished stages, e.g. results/baseline_mr_walker_stand_s0.json
                  root=None,        # zoo folder (default `zoo_root()`)
                  check_code=True,  # refuse a result whose code digest is not this checkout's (False: tests of the copying alone)
@@ -326,10 +334,8 @@ def ship_results(paths,            # result files of finished stages, e.g. resul
             gone = next((k for k in keys if k not in fields), None)
             if gone: raise DataError(f"{p}: field '{part}.{gone}' missing: only a result that records its code, data and settings can be shipped")
         if r.get("adopted_from"): raise DataError(f"{p}: field 'result.adopted_from' is {r['adopted_from']!r}: it is a shipped result already")
-        if r["method"] not in BASELINE_MODULES:
-            raise DataError(f"{p}: field 'result.method' is {r['method']!r}: only the results of {', '.join(BASELINE_MODULES)} are adopted")
-        if check_code and r["method"] not in digests: digests[r["method"]] = code_digest(BASELINE_MODULES[r["method"]])
-        if check_code and r["code_sha256"] != digests[r["method"]][0]:
+        now = _digest_now(p, r, digests if check_code else None)
+        if now is not None and r["code_sha256"] != now[0]:
             raise DataError(f"{p}: field 'result.code_sha256' is not the digest of this checkout's {r['method']} code: "
                             "made by other code, it would never be adopted (run its stage here, then ship it)")
     (root / "results").mkdir(parents=True, exist_ok=True)
@@ -351,10 +357,7 @@ def check_results(paths=None,     # shipped result files (default: every file of
         rec = read_json(p); r = rec.get("result") if isinstance(rec, dict) else None
         if not isinstance(r, dict) or not isinstance(r.get("code_sha256"), str):
             raise DataError(f"{p}: field 'result.code_sha256' missing: not a shipped result")
-        if r.get("method") not in BASELINE_MODULES:
-            raise DataError(f"{p}: field 'result.method' is {r.get('method')!r}: not one of {', '.join(BASELINE_MODULES)}")
-        if r["method"] not in digests: digests[r["method"]] = code_digest(BASELINE_MODULES[r["method"]])   # once per method
-        now, files = digests[r["method"]]
+        now, files = _digest_now(p, r, digests)
         then = r.get("code_files")                     # one SHA-256 per file, in results made since it was recorded
         changed = None if not isinstance(then, dict) else sorted(n for n in set(then) | set(files) if then.get(n) != files.get(n))
         rows.append({"file": p.name, "method": r["method"], "task_id": r.get("task_id"), "seed": rec.get("seed"),
