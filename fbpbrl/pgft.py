@@ -28,8 +28,8 @@ from .prefs import check_starts
 
 # %% auto #0
 __all__ = ['VARIANTS', 'PrefBatcher', 'hard_labels_only', 'strict_pairs', 'margin_inputs', 'pref_term', 'pref_accuracy',
-           'ranking_form', 'hb_eigs', 'realizability_mse', 'curve_eval', 'agent_from_pretrained', 'initial_z',
-           'warmup_checkpoint', 'finetune', 'load_finetuned']
+           'ranking_form', 'hb_eigs', 'realizability_mse', 'curve_eval', 'agent_from_pretrained', 'adam_start',
+           'initial_z', 'warmup_checkpoint', 'finetune', 'load_finetuned']
 
 # %% ../nbs/13_pgft.ipynb #23dae7c1
 VARIANTS = ("simclr", "margin", "bt")
@@ -133,6 +133,11 @@ def agent_from_pretrained(ckpt, cfg: Config, device="cpu",
     if restore_optim:                                                     # the same parameter objects: the states fit as they are
         for name in _OPTIMS: getattr(agent, name).load_state_dict(getattr(ck.agent, name).state_dict())
     return agent
+
+def adam_start(agent: FBAgent) -> str:
+    "Where PG-FT's F/B/actor Adam moments start: 'pre-training' (restored, all three hold states), 'fresh' (none does) or 'mixed'."
+    held = [bool(getattr(agent, name).state_dict()["state"]) for name in _OPTIMS]
+    return "pre-training" if all(held) else "fresh" if not any(held) else "mixed"
 
 def initial_z(cfg: Config,                  # cfg.pgft.z_init, cfg.seed, cfg.fb.z_dim
               z_cpts: torch.Tensor | None = None, # Ours-T's z (needed for z_init='cpts')
