@@ -437,8 +437,8 @@ rule index:
     output: nb="results/executed/index.ipynb"
     log: "results/logs/index.log"
     threads: THREADS
-    params: pm=papermill_args({"figures_dir": f"../{Layout(ROOT).figures(PRESET).relative_to(ROOT)}",   # results/figures/ for smoke
-                               "seeds": ",".join(map(str, SEEDS))})                                     # the seeds the figures read
+    # figures_dir: results/figures/ for smoke; seeds: the seeds the figure notebooks read (the index lists only those)
+    params: pm=papermill_args({"figures_dir": f"../{Layout(ROOT).figures(PRESET).relative_to(ROOT)}", "seeds": ",".join(map(str, SEEDS))})
     shell: RUN
 
 rule zeroshot:
