@@ -8,19 +8,24 @@ from __future__ import annotations
 import csv
 import io
 import math
+import re
 from pathlib import Path
 
 import numpy as np
 import matplotlib
 import matplotlib.pyplot as plt
 
+from .config import TASKS
 from .core import atomic_write_bytes, read_json, repo_root
+from .errors import DataError
 
 
 # %% auto #0
-__all__ = ['METHODS', 'BASELINES', 'NAMES', 'method_name', 'method_color', 'short_task', 'task_colors', 'is_num', 'fmt',
-           'save_fig', 'seed_of', 'load_tasks', 'stat', 'band', 'spread_label', 'paper_rows', 'paper_value',
-           'paper_text']
+__all__ = ['METHODS', 'BASELINES', 'NAMES', 'DEFAULT_SETTING', 'AXES', 'GROUP', 'SWEEP_NAME', 'method_name', 'method_color',
+           'short_task', 'task_colors', 'is_num', 'fmt', 'save_fig', 'seed_of', 'load_tasks', 'stat', 'band',
+           'spread_label', 'setting_of', 'read_record', 'load_kind', 'load_sweeps', 'axis_series', 'swept', 'task_stat',
+           'domain_mean', 'cell', 'num', 'domain_of', 'paper_task_id', 'order_tasks', 'avg_cell', 'md_table',
+           'csv_text', 'caption', 'paper_rows', 'paper_value', 'paper_text']
 
 # %% ../nbs/30_results.ipynb #48534b34
 METHODS = {                     # result key → (name in every table and figure, colour)
@@ -109,6 +114,157 @@ def spread_label(by_task: dict) -> str:
     "What the whiskers span: the seeds' mean returns, or one seed's evaluation episodes."
     k = max((len(v) for v in by_task.values()), default=0)
     return f"over {k} seeds' mean returns" if k > 1 else "over the evaluation episodes of one seed"
+
+# %% ../nbs/30_results.ipynb #20b4cd84
+DEFAULT_SETTING = {"protocol": "pbrl", "n_pairs": 2000, "segment_len": 200, "noise": 0.0, "alpha": 100.0, "ortho": 1.0, "tag": ""}
+AXES = {   # sweep axis → (field of `setting`, its protocol, the files that hold its default point, the paper's setting name)
+    "pairs":   ("n_pairs", "zeroshot", "zeroshot", None),
+    "noise":   ("noise", "pbrl", "task", None),
+    "alpha":   ("alpha", "pbrl", "task", "alpha"),
+    "lambda":  ("ortho", "pbrl", "task", "lambda"),
+    "segment": ("segment_len", "pbrl", "task", "segment_size"),
+}
+GROUP = {"task": "methods", "zeroshot": "methods", "sweep": "methods", "variants": "variants", "queries": "strategies"}
+SWEEP_NAME = re.compile(r"sweep_([a-z]+)_([a-z]+)-([0-9.eE+-]+)_([a-z]+_[a-z0-9_]+)_s(\d+)")
+
+def setting_of(r: dict, kind: str = "task") -> dict:
+    "A result's effective setting; a file without one ran the default (under the zero-shot protocol for a zeroshot file)."
+    base = {**DEFAULT_SETTING, **({"protocol": "zeroshot"} if kind == "zeroshot" else {})}
+    return {**base, **(r.get("setting") or {})}
+
+def _seed_set(seeds) -> set | None:
+    "'' → None (every seed); '0,2' → {0, 2}."
+    return None if str(seeds).strip() == "" else {int(x) for x in str(seeds).replace(" ", "").split(",") if x != ""}
+
+def read_record(p: Path,       # a result file
+                kind: str,     # task | zeroshot | sweep | variants | queries
+               ) -> tuple[dict, str | None]:
+    "(result, preset recorded in its config) of one file, checked: task id, seed and the numbers' group must fit."
+    rec = read_json(p); r = rec.get("result")
+    if not isinstance(r, dict) or not isinstance(r.get("task_id"), str):
+        raise DataError(f"{p}: field 'result.task_id' is missing")
+    if not p.stem.endswith(f"_{r['task_id']}_s{seed_of(p)}"):
+        raise DataError(f"{p}: field 'result.task_id' ({r['task_id']!r}) does not match the file name")
+    g = r.get(GROUP[kind])
+    if not isinstance(g, dict): raise DataError(f"{p}: field 'result.{GROUP[kind]}' is missing or not an object")
+    if kind == "queries" and not all(isinstance(v, dict) for v in g.values()):
+        raise DataError(f"{p}: field 'result.strategies' must map each strategy to {{budget: numbers}}")
+    cells = [(f"{k}.{b}", c) for k, v in g.items() for b, c in v.items()] if kind == "queries" else list(g.items())
+    for name, c in cells:
+        if not isinstance(c, dict) or "mean" not in c: raise DataError(f"{p}: field 'result.{GROUP[kind]}.{name}.mean' is missing")
+    return r, (rec.get("config") or {}).get("preset")
+
+def load_kind(res: Path,         # a results/ folder
+              kind: str,         # task | zeroshot | variants | queries
+              seeds: str = "",   # comma list of seeds ('' = every seed found)
+             ) -> tuple[dict, set]:
+    "({task_id: {seed: result}}, presets found) from every `res/<kind>_<task>_s<seed>.json`."
+    use, by, presets = _seed_set(seeds), {}, set()
+    for p in sorted(Path(res).glob(f"{kind}_*_s*.json")):
+        if use is not None and seed_of(p) not in use: continue
+        r, pre = read_record(p, kind); presets.add(pre)
+        by.setdefault(r["task_id"], {})[seed_of(p)] = r
+    return {t: dict(sorted(by[t].items())) for t in sorted(by)}, presets - {None}
+
+def load_sweeps(res: Path, seeds: str = "") -> tuple[dict, set]:
+    "({(axis, value): {task_id: {seed: result}}}, presets) from every `res/sweep_<protocol>_<axis>-<value>_<task>_s<seed>.json`."
+    use, out, presets = _seed_set(seeds), {}, set()
+    for p in sorted(Path(res).glob("sweep_*_s*.json")):
+        m = SWEEP_NAME.fullmatch(p.stem)
+        if not m: raise DataError(f"{p}: file name is not sweep_<protocol>_<axis>-<value>_<task>_s<seed>.json")
+        proto, axis, val, tid, s = m.groups()
+        if axis not in AXES: raise DataError(f"{p}: sweep axis {axis!r} of the file name is not one of {', '.join(AXES)}")
+        if proto != AXES[axis][1]: raise DataError(f"{p}: axis {axis!r} runs under protocol {AXES[axis][1]!r}, the file name says {proto!r}")
+        if use is not None and int(s) not in use: continue
+        r, pre = read_record(p, "sweep"); presets.add(pre)
+        field, v = AXES[axis][0], float(val)
+        got = (r.get("setting") or {}).get(field)
+        if got is not None and not math.isclose(float(got), v, rel_tol=1e-9, abs_tol=1e-12):
+            raise DataError(f"{p}: field 'result.setting.{field}' is {got}, the file name says {axis}-{val}")
+        out.setdefault((axis, v), {}).setdefault(r["task_id"], {})[int(s)] = r
+    return out, presets - {None}
+
+def axis_series(axis: str,       # one of AXES
+                sweeps: dict,    # load_sweeps()[0]
+                defaults: dict,  # the default files of the axis: load_kind(res, AXES[axis][2])[0]
+               ) -> tuple[dict, set]:
+    "({value: {task_id: {seed: result}}} sorted by value, the default value(s)): the sweep files plus the default files."
+    field, _, kind, _ = AXES[axis]
+    ser = {v: {t: dict(recs) for t, recs in by.items()} for (a, v), by in sweeps.items() if a == axis}
+    dvals = set()
+    for tid, recs in defaults.items():
+        for s, r in recs.items():
+            v = float(setting_of(r, kind)[field]); dvals.add(v)
+            ser.setdefault(v, {}).setdefault(tid, {}).setdefault(s, r)     # a sweep file at the same value wins
+    return dict(sorted(ser.items())), dvals
+
+def swept(series: dict) -> list:
+    "The tasks an axis was swept on: those with results at two or more of its values (the default alone is no sweep)."
+    n = {}
+    for by in series.values():
+        for t in by: n[t] = n.get(t, 0) + 1
+    return order_tasks(t for t, k in n.items() if k > 1)
+
+# %% ../nbs/30_results.ipynb #fb4ed740
+def task_stat(by: dict, tid: str, key: str):
+    "stat() of method `key` on task `tid`, None when no file holds it."
+    return stat(by, tid, key) if tid in by else None
+
+def domain_mean(by: dict,     # {task_id: {seed: result}}
+                tids: list,   # the tasks to average
+                key: str,     # method key
+               ):
+    "(mean, std over seeds (NaN with one), n seeds) of the per-seed average of `key` over `tids`; None when no seed has them all."
+    have = [{s for s, r in by.get(t, {}).items() if key in r["methods"]} for t in tids]
+    common = sorted(set.intersection(*have)) if have else []
+    if not common: return None
+    per = np.array([np.mean(np.array([by[t][s]["methods"][key]["mean"] for t in tids], dtype=float)) for s in common])
+    return float(per.mean()), (float(per.std(ddof=1)) if len(per) > 1 else float("nan")), len(per)
+
+def cell(st, missing: str = "not yet") -> str:
+    "A table cell: 'mean ± std', 'mean' (no std), 'n/a' (NaN) or `missing` (no result)."
+    if st is None: return missing
+    if not is_num(st[0]): return "n/a"
+    return f"{st[0]:.1f} ± {st[1]:.1f}" if is_num(st[1]) else f"{st[0]:.1f}"
+
+def num(x) -> str:
+    "A CSV number: '' for none, 'nan' for NaN."
+    return "" if x is None else ("nan" if not is_num(x) else f"{float(x):.6g}")
+
+def domain_of(tid: str) -> str: return tid.split("_", 1)[0]
+
+def paper_task_id(domain: str, short: str) -> str:
+    "The task id of a paper row ('walker', 'walk' → 'walker_walk'; 'pointmass', 'top_left' → 'pointmass_reach_top_left')."
+    return next((f"{domain}_{t}" for t in TASKS.get(domain, ()) if t.replace("reach_", "") == short), f"{domain}_{short}")
+
+def order_tasks(tids) -> list:
+    "Paper order: domains as in TASKS, then the domain's tasks as in TASKS; unknown tasks last."
+    rank = {f"{d}_{t}": (i, j) for i, (d, ts) in enumerate(TASKS.items()) for j, t in enumerate(ts)}
+    return sorted(set(tids), key=lambda t: (rank.get(t, (99, 99)), t))
+
+def avg_cell(by: dict, domain: str, key: str, tids=None) -> tuple[str, tuple | None, int]:
+    "(cell text, domain_mean, n tasks) of `key` averaged over the domain's tasks that hold it; '(k of N tasks)' when incomplete."
+    tids = [t for t in (tids or order_tasks(by)) if domain_of(t) == domain and task_stat(by, t, key) is not None]
+    st = domain_mean(by, tids, key) if tids else None
+    n_all = len(TASKS.get(domain, ()))
+    return cell(st) + (f" ({len(tids)} of {n_all} tasks)" if st is not None and len(tids) < n_all else ""), st, len(tids)
+
+def md_table(header: list, rows: list) -> str:
+    "A markdown table."
+    return "\n".join(["| " + " | ".join(header) + " |", "|" + "---|" * len(header)] + ["| " + " | ".join(map(str, r)) + " |" for r in rows])
+
+def csv_text(rows: list) -> str:
+    "CSV text of a list of rows (the first the header); cells with a comma are quoted."
+    q = lambda c: f'"{c}"' if "," in str(c) else str(c)
+    return "".join(",".join(q(c) for c in r) + "\n" for r in rows)
+
+def caption(use, preset_label: str, n_episodes=None, fig: bool = False) -> str:
+    "The caption line every table (and, `fig`, figure) carries: preset, seeds, and what ± means."
+    k = len(use)
+    if fig: return f"Ours: preset `{preset_label or 'see config'}`, seeds {sorted(use) if use else 'none yet'}" + (" (one seed: no band)" if k == 1 else "")
+    spread = ("± std over the seeds' mean returns (in a row of one seed, its *seeds* column, over that seed's evaluation episodes)" if k > 1 else
+              f"± std over the evaluation episodes of one seed{f' ({n_episodes} episodes)' if n_episodes else ''}")
+    return f"Ours: preset `{preset_label or 'see config'}`, seeds {sorted(use) if use else 'none yet'}; {spread}"
 
 # %% ../nbs/30_results.ipynb #3a3afc63
 def paper_rows(path=None) -> list[dict]:
