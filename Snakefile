@@ -209,7 +209,8 @@ rule all:
         task_jsons(), variant_jsons(), table_baselines(),
         "results/table_main.md", "results/table_main.csv",
         lambda w: suite_extras(),  # the zero-shot protocol, the sweeps, the query study and Table 3, on suites that have them (below)
-        "results/executed/ablations.ipynb", "results/executed/diagnostics.ipynb", "results/executed/index.ipynb"
+        "results/executed/ablations.ipynb", "results/executed/diagnostics.ipynb", "results/executed/claims.ipynb",
+        "results/executed/index.ipynb"
 
 def _all_cores():
     "--cores (the whole machine for a timing benchmark); THREADS where no --cores is given (--dag, cluster executors)."
@@ -431,9 +432,18 @@ rule diagnostics:
     params: pm=FIG_PARAMS
     shell: RUN
 
+# 34_claims: each claim of the paper with the rule that checks it, the paper's own count and ours (table_claims.md)
+rule claims:
+    input: code_deps("34_claims.ipynb"), "nbs/paper_tables.csv", suite_results(), nb="nbs/34_claims.ipynb"
+    output: nb="results/executed/claims.ipynb"
+    log: "results/logs/claims.log"
+    threads: THREADS
+    params: pm=FIG_PARAMS
+    shell: RUN
+
 rule index:
     input: code_deps("33_index.ipynb"), "results/executed/results.ipynb", "results/executed/ablations.ipynb",
-           "results/executed/diagnostics.ipynb", nb="nbs/33_index.ipynb"
+           "results/executed/diagnostics.ipynb", "results/executed/claims.ipynb", nb="nbs/33_index.ipynb"
     output: nb="results/executed/index.ipynb"
     log: "results/logs/index.log"
     threads: THREADS

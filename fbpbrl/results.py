@@ -23,9 +23,9 @@ from .errors import DataError
 # %% auto #0
 __all__ = ['METHODS', 'BASELINES', 'NAMES', 'DEFAULT_SETTING', 'AXES', 'GROUP', 'SWEEP_NAME', 'method_name', 'method_color',
            'short_task', 'task_colors', 'is_num', 'fmt', 'save_fig', 'seed_of', 'load_tasks', 'stat', 'band',
-           'spread_label', 'setting_of', 'read_record', 'load_kind', 'load_sweeps', 'axis_series', 'swept', 'task_stat',
-           'domain_mean', 'cell', 'num', 'domain_of', 'paper_task_id', 'order_tasks', 'avg_cell', 'md_table',
-           'csv_text', 'caption', 'paper_rows', 'paper_value', 'paper_text']
+           'spread_label', 'setting_of', 'read_record', 'load_kind', 'variant_methods', 'load_sweeps', 'axis_series',
+           'swept', 'task_stat', 'domain_mean', 'cell', 'num', 'domain_of', 'paper_task_id', 'order_tasks', 'avg_cell',
+           'md_table', 'csv_text', 'caption', 'paper_rows', 'paper_value', 'paper_text']
 
 # %% ../nbs/30_results.ipynb #48534b34
 METHODS = {                     # result key → (name in every table and figure, colour)
@@ -165,6 +165,12 @@ def load_kind(res: Path,         # a results/ folder
         r, pre = read_record(p, kind); presets.add(pre)
         by.setdefault(r["task_id"], {})[seed_of(p)] = r
     return {t: dict(sorted(by[t].items())) for t in sorted(by)}, presets - {None}
+
+def variant_methods(vt: dict) -> dict:
+    "Variants records in the {task: {seed: {'methods': ...}}} form stat() reads: the variants plus 'ours_ft_cosine'."
+    return {t: {s: {"domain": r.get("domain", domain_of(t)), "methods": {**r["variants"], **({"ours_ft_cosine": r["ours_ft_cosine"]}
+                                                                                          if r.get("ours_ft_cosine") else {})}}
+                for s, r in recs.items()} for t, recs in vt.items()}
 
 def load_sweeps(res: Path, seeds: str = "") -> tuple[dict, set]:
     "({(axis, value): {task_id: {seed: result}}}, presets) from every `res/sweep_<protocol>_<axis>-<value>_<task>_s<seed>.json`."
