@@ -103,7 +103,7 @@ def hb_eigs(b_net, obs_sample, device) -> tuple[float, float]:
 
 @torch.no_grad()
 def realizability_mse(b_net, next_obs, rewards, device) -> float:
-    "MSE of the least-squares fit r ≈ Bᵀw (App. D.4)."
+    "MSE of the least-squares fit r ≈ Bᵀw (App. F.4)."
     b = b_net(torch.as_tensor(np.asarray(next_obs), dtype=torch.float32, device=device)).double().cpu()
     r = torch.as_tensor(np.asarray(rewards), dtype=torch.float64).reshape(-1, 1)
     w = torch.linalg.lstsq(b, r).solution
